@@ -1,0 +1,90 @@
+cmake_minimum_required(VERSION 3.25)
+project(orthodyn VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Multibody dynamics in maximal coordinates without parametrized rotations")
+
+# Tests, benchmarks and examples default on only when orthodyn is the top-level project (fmt's rule),
+# so a parent project that adds us with add_subdirectory() does not build them.
+set(ORTHODYN_IS_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(ORTHODYN_BUILD_TESTS "Build the GoogleTest suite" ${ORTHODYN_IS_TOP_LEVEL})
+option(ORTHODYN_BUILD_BENCHMARKS "Build orthodyn-bench (Google Benchmark)" ${ORTHODYN_IS_TOP_LEVEL})
+option(ORTHODYN_BUILD_EXAMPLES "Build the example programs" ${ORTHODYN_IS_TOP_LEVEL})
+option(ORTHODYN_WERROR "Treat warnings in orthodyn's own targets as errors" OFF)
+option(ORTHODYN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+include(GenerateExportHeader)
+include(CMakePackageConfigHelpers)
+include(OrthodynWarnings)
+
+if(ORTHODYN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CHOLMOD REQUIRED)
+find_package(fmt REQUIRED)
+find_package(urdfdom REQUIRED)
+
+# One shared library: plugins derive from classes it exports (DESIGN §7, STYLE "dlopen plugins").
+add_library(orthodyn SHARED)
+add_library(orthodyn::orthodyn ALIAS orthodyn)
+set_target_properties(orthodyn PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                          EXPORT_NAME orthodyn)
+generate_export_header(orthodyn BASE_NAME ORTHODYN
+                       EXPORT_FILE_NAME ${PROJECT_BINARY_DIR}/generated/orthodyn/export.h)
+target_include_directories(orthodyn PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(orthodyn
+  PUBLIC Eigen3::Eigen fmt::fmt
+  PRIVATE SuiteSparse::CHOLMOD ${CMAKE_DL_LIBS})
+orthodyn_set_warnings(orthodyn)
+
+add_subdirectory(core)
+add_subdirectory(joints)
+add_subdirectory(solvers)
+add_subdirectory(io)
+
+install(TARGETS orthodyn EXPORT orthodynTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/generated/orthodyn/export.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orthodyn)
+foreach(room core joints solvers io)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${room}/include/orthodyn)
+    install(DIRECTORY ${room}/include/orthodyn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
+endforeach()
+
+set(ORTHODYN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/orthodyn)
+install(EXPORT orthodynTargets NAMESPACE orthodyn:: DESTINATION ${ORTHODYN_CMAKE_DIR})
+configure_package_config_file(cmake/orthodynConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/orthodynConfig.cmake INSTALL_DESTINATION ${ORTHODYN_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/orthodynConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/orthodynConfig.cmake
+              ${PROJECT_BINARY_DIR}/orthodynConfigVersion.cmake
+              cmake/FindCHOLMOD.cmake
+        DESTINATION ${ORTHODYN_CMAKE_DIR})
+
+if(ORTHODYN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(ORTHODYN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

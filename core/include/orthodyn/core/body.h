@@ -1,0 +1,85 @@
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <string>
+#include <vector>
+
+#include "orthodyn/core/types.h"
+#include "orthodyn/export.h"
+
+namespace orthodyn {
+
+/// A body's inertia as URDF writes it: the mass, the inertial frame (origin xyz and rpy in the body
+/// frame) and the six entries of the inertia tensor about the centre of mass in that inertial frame.
+struct UrdfInertial {
+  double mass = 0.0;
+  Vec3 xyz = Vec3::Zero();
+  Vec3 rpy = Vec3::Zero();
+  double ixx = 0.0, ixy = 0.0, ixz = 0.0, iyy = 0.0, iyz = 0.0, izz = 0.0;
+};
+
+/// A rigid body and its constant mass properties.
+///
+/// From the mass m, the centre of mass c (body frame) and the inertia J_G about the centre of mass
+/// (body axes) it derives J_A (about the body frame origin A), the pseudo-inertia
+/// N = [K0, m c; m cᵀ, m] with K0 = ½ tr(J_A) I − J_A (DESIGN §1), whose Kronecker product with I₃ is
+/// the constant 12×12 mass matrix, and the 6×6 tangent-space inertia used by the solvers.
+///
+/// Construction rejects what leaves the motion undefined: a non-finite number, m ≤ 0, an
+/// unsymmetric inertia, a negative principal moment. It accepts, with a warning in warnings(), what
+/// real robot files contain although it is non-physical: principal moments that violate the triangle
+/// inequality (N indefinite) or a zero principal moment (N singular). Nothing in orthodyn inverts N.
+///
+/// @code
+///   Body top = Body("top", 1.0, Vec3::Zero(), Vec3(2.0, 2.0, 3.5).asDiagonal());
+/// @endcode
+class ORTHODYN_EXPORT Body {
+ public:
+  /// @param inertia_G inertia about the centre of mass, in body axes (kg m²).
+  /// @throws ModelError naming the body and the offending numbers.
+  Body(std::string name, double mass, const Vec3& com, const Mat3& inertia_G);
+
+  /// URDF's convention: the inertial frame's rpy rotates the inertia into body axes.
+  /// @throws ModelError naming the body and the offending numbers.
+  static Body FromUrdfInertial(std::string name, const UrdfInertial& inertial);
+
+  const std::string& name() const { return name_; }
+  double mass() const { return mass_; }
+  /// Centre of mass c in body coordinates.
+  const Vec3& com() const { return com_; }
+  /// Inertia about the centre of mass, body axes.
+  const Mat3& inertia_G() const { return J_G_; }
+  /// Inertia about the body frame origin A, body axes.
+  const Mat3& inertia_A() const { return J_A_; }
+  /// K0 = ½ tr(J_A) I − J_A = ∫ b0 b0ᵀ dm.
+  const Mat3& K0() const { return K0_; }
+  /// The 4×4 pseudo-inertia N; the mass matrix of vec(X) is N ⊗ I₃.
+  const Mat4& N() const { return N_; }
+  /// The inertia on the tangent space (ω, v), Ẋ = [R j(ω) | R v]: [J_A, m j(c); −m j(c), m I].
+  /// Positive definite exactly when m > 0 and J_G ≻ 0, whatever the triangle inequalities say.
+  const Mat6& tangent_inertia() const { return M6_; }
+  /// Principal moments of J_G, ascending.
+  const Vec3& principal_moments() const { return principal_moments_; }
+  /// True when the tangent inertia is positive definite (no zero principal moment).
+  bool has_definite_tangent_inertia() const { return tangent_definite_; }
+  /// Solves tangent_inertia() · y = b. @pre has_definite_tangent_inertia().
+  const Eigen::LLT<Mat6>& tangent_inertia_llt() const { return M6_llt_; }
+  /// Non-fatal findings (triangle inequality violated, zero principal moment), one sentence each.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  void Validate(const Mat3& inertia_G);
+
+  std::string name_;
+  double mass_;
+  Vec3 com_;
+  Mat3 J_G_, J_A_, K0_;
+  Mat4 N_;
+  Mat6 M6_;
+  Eigen::LLT<Mat6> M6_llt_;
+  Vec3 principal_moments_;
+  bool tangent_definite_ = false;
+  std::vector<std::string> warnings_;
+};
+
+}  // namespace orthodyn

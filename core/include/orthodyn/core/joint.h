@@ -1,0 +1,92 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "orthodyn/core/types.h"
+#include "orthodyn/export.h"
+
+namespace orthodyn {
+
+/// What a joint reads: time and the coordinates of its bodies, in the order of JointSpec::bodies.
+/// The world is the constant body X = [I | 0] with Ẋ = 0.
+struct JointInput {
+  double t = 0.0;
+  /// x[k]: the 12 numbers vec(X_k) = (r1, r2, r3, a) of the joint's k-th body.
+  const double* const* x = nullptr;
+  /// xdot[k]: vec(Ẋ_k); null during the position stage.
+  const double* const* xdot = nullptr;
+
+  Eigen::Map<const Mat34> X(int k) const { return Eigen::Map<const Mat34>(x[k]); }
+  Eigen::Map<const Mat34> Xdot(int k) const { return Eigen::Map<const Mat34>(xdot[k]); }
+};
+
+/// Everything a factory needs to build one joint, whatever its type. `name` and `source` appear in
+/// every message about the joint.
+struct JointSpec {
+  std::string name;               ///< "elbow"
+  std::string type;               ///< registry key: "spherical", "acme.gear"
+  std::vector<BodyIndex> bodies;  ///< parent first, then child; kWorld allowed
+  Mat34 X_PJ = Mat34::Identity(); ///< joint frame J on the parent: [R_PJ | p_PoJo_P]
+  Mat34 X_CJ = Mat34::Identity(); ///< joint frame J on the child
+  Vec3 axis = Vec3::UnitZ();      ///< in J, unit length
+  std::map<std::string, std::string> attributes;  ///< plugin parameters, as written
+  std::string source;             ///< "robot.urdf: joint 'elbow'", or empty for code
+};
+
+/// The extension point: a joint adds num_rows() algebraic constraints Φ(x, t) = 0 on the
+/// coordinates of its bodies (12 per body, the world's ignored).
+///
+/// Public methods are non-virtual and check sizes; implementers override the Do* methods, which
+/// write whole blocks. Evaluation is const and must be thread-safe.
+class ORTHODYN_EXPORT Joint {
+ public:
+  virtual ~Joint();
+  Joint(const Joint&) = delete;
+  Joint& operator=(const Joint&) = delete;
+
+  const std::string& name() const { return spec_.name; }
+  const JointSpec& spec() const { return spec_; }
+  /// The bodies this joint connects, in the order of JointInput::x.
+  const std::vector<BodyIndex>& bodies() const { return spec_.bodies; }
+  int num_bodies() const { return static_cast<int>(spec_.bodies.size()); }
+  /// The registry key this joint was created under.
+  virtual std::string_view type_name() const = 0;
+  /// m, fixed for the instance.
+  virtual int num_rows() const = 0;
+  /// True when every row is a polynomial of degree ≤ 2 in x (constant Hessians).
+  virtual bool is_quadratic() const { return false; }
+
+  /// Φ(x, t), size m.
+  void CalcResidual(const JointInput& in, Eigen::Ref<Eigen::VectorXd> phi) const;
+  /// G = ∂Φ/∂x, m × (12·nb); body k occupies columns [12k, 12k + 12). World blocks are written
+  /// but ignored by the assembler.
+  void CalcJacobian(const JointInput& in, Eigen::Ref<Eigen::MatrixXd> G) const;
+  /// ν = −∂Φ/∂t, the right-hand side of G ẋ = ν (zero unless the joint is driven).
+  void CalcNu(const JointInput& in, Eigen::Ref<Eigen::VectorXd> nu) const;
+  /// γ, the right-hand side of G ẍ = γ: −ẋᵀ ∇²Φ ẋ for a scleronomic joint.
+  void CalcGamma(const JointInput& in, Eigen::Ref<Eigen::VectorXd> gamma) const;
+  /// H += Σₖ μₖ ∇²Φₖ, (12·nb) square.
+  void AddHessianContraction(const JointInput& in, Eigen::Ref<const Eigen::VectorXd> mu,
+                             Eigen::Ref<Eigen::MatrixXd> H) const;
+
+ protected:
+  explicit Joint(JointSpec spec);
+
+  virtual void DoCalcResidual(const JointInput& in, Eigen::Ref<Eigen::VectorXd> phi) const = 0;
+  virtual void DoCalcJacobian(const JointInput& in, Eigen::Ref<Eigen::MatrixXd> G) const = 0;
+  virtual void DoCalcGamma(const JointInput& in, Eigen::Ref<Eigen::VectorXd> gamma) const = 0;
+  virtual void DoCalcNu(const JointInput& in, Eigen::Ref<Eigen::VectorXd> nu) const;
+  /// The default throws std::logic_error naming the joint: a joint that does not provide its
+  /// Hessian cannot be used by the implicit integrators.
+  virtual void DoAddHessianContraction(const JointInput& in, Eigen::Ref<const Eigen::VectorXd> mu,
+                                       Eigen::Ref<Eigen::MatrixXd> H) const;
+
+ private:
+  JointSpec spec_;
+};
+
+}  // namespace orthodyn

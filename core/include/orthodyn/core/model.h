@@ -1,0 +1,90 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "orthodyn/core/body.h"
+#include "orthodyn/core/force_element.h"
+#include "orthodyn/core/joint.h"
+#include "orthodyn/core/types.h"
+#include "orthodyn/export.h"
+
+namespace orthodyn {
+
+/// The mechanism: bodies, joints, force elements. Immutable once built; one Model may be shared by
+/// any number of Workspaces and threads. Build it with ModelBuilder.
+class ORTHODYN_EXPORT Model {
+ public:
+  Model(Model&&) noexcept;
+  Model& operator=(Model&&) noexcept;
+  ~Model();
+
+  int num_bodies() const { return static_cast<int>(bodies_.size()); }
+  int num_joints() const { return static_cast<int>(joints_.size()); }
+  /// 12 · num_bodies(): x = (r1, r2, r3, a) per body.
+  int num_coordinates() const { return kBodyCoords * num_bodies(); }
+  /// Σ joint rows (the orthonormality rows, 6 per body, come on top).
+  int num_joint_rows() const { return num_joint_rows_; }
+  const Body& body(BodyIndex b) const { return bodies_[static_cast<size_t>(b.value())]; }
+  const Joint& joint(JointIndex j) const { return *joints_[static_cast<size_t>(j.value())]; }
+  /// First row of joint j among the joint rows.
+  int joint_row_offset(JointIndex j) const { return row_offsets_[static_cast<size_t>(j.value())]; }
+  const std::vector<std::unique_ptr<ForceElement>>& force_elements() const { return forces_; }
+  /// World gravity; zero when the model has none.
+  const Vec3& gravity() const { return gravity_; }
+  std::optional<BodyIndex> FindBody(std::string_view name) const;
+  std::optional<JointIndex> FindJoint(std::string_view name) const;
+  /// Non-fatal findings of the build, one sentence each (bodies with indefinite or singular N, ...).
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  /// "body 'x'" or "world", for messages.
+  std::string BodyLabel(BodyIndex b) const;
+
+ private:
+  friend class ModelBuilder;
+  Model();
+
+  std::vector<Body> bodies_;
+  std::vector<std::unique_ptr<Joint>> joints_;
+  std::vector<int> row_offsets_;
+  int num_joint_rows_ = 0;
+  std::vector<std::unique_ptr<ForceElement>> forces_;
+  Vec3 gravity_ = Vec3::Zero();
+  std::vector<std::string> warnings_;
+};
+
+/// Collects bodies, joints and force elements, checks them, and builds an immutable Model.
+///
+/// @code
+///   ModelBuilder builder;
+///   BodyIndex top = builder.AddBody(Body("top", 1.0, Vec3::Zero(), J));
+///   builder.AddJoint(std::make_unique<SphericalJoint>(spec));
+///   builder.SetGravity(Vec3(0, 0, -9.81));
+///   Model model = std::move(builder).Build();
+/// @endcode
+class ORTHODYN_EXPORT ModelBuilder {
+ public:
+  ModelBuilder();
+  ~ModelBuilder();
+
+  /// @throws ModelError if a body of that name exists already.
+  BodyIndex AddBody(Body body);
+  /// @throws ModelError naming the joint for an unknown body, a body twice, or a duplicate name.
+  JointIndex AddJoint(std::unique_ptr<Joint> joint);
+  void AddForceElement(std::unique_ptr<ForceElement> element);
+  /// Adds a Gravity element unless g is zero (then no gravity pass runs at all).
+  /// @throws ModelError if g is not finite.
+  void SetGravity(const Vec3& g);
+  std::optional<BodyIndex> FindBody(std::string_view name) const;
+  int num_bodies() const;
+
+  /// @throws ModelError for an empty model.
+  Model Build() &&;
+
+ private:
+  std::unique_ptr<Model> model_;
+};
+
+}  // namespace orthodyn

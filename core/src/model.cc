@@ -1,0 +1,109 @@
+#include "orthodyn/core/model.h"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <algorithm>
+
+#include "orthodyn/core/error.h"
+
+namespace orthodyn {
+
+Model::Model() = default;
+Model::Model(Model&&) noexcept = default;
+Model& Model::operator=(Model&&) noexcept = default;
+Model::~Model() = default;
+
+std::optional<BodyIndex> Model::FindBody(std::string_view name) const {
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    if (bodies_[i].name() == name) return BodyIndex(static_cast<int>(i));
+  }
+  return std::nullopt;
+}
+
+std::optional<JointIndex> Model::FindJoint(std::string_view name) const {
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    if (joints_[i]->name() == name) return JointIndex(static_cast<int>(i));
+  }
+  return std::nullopt;
+}
+
+std::string Model::BodyLabel(BodyIndex b) const {
+  if (b == kWorld) return "world";
+  return fmt::format("body '{}'", body(b).name());
+}
+
+ModelBuilder::ModelBuilder() : model_(new Model()) {}
+ModelBuilder::~ModelBuilder() = default;
+
+std::optional<BodyIndex> ModelBuilder::FindBody(std::string_view name) const {
+  return model_->FindBody(name);
+}
+
+int ModelBuilder::num_bodies() const { return model_->num_bodies(); }
+
+BodyIndex ModelBuilder::AddBody(Body body) {
+  if (model_->FindBody(body.name())) {
+    throw ModelError(
+        fmt::format("ModelBuilder::AddBody(): body '{}': a body of that name exists already",
+                    body.name()));
+  }
+  for (const std::string& w : body.warnings()) model_->warnings_.push_back(w);
+  model_->bodies_.push_back(std::move(body));
+  return BodyIndex(model_->num_bodies() - 1);
+}
+
+JointIndex ModelBuilder::AddJoint(std::unique_ptr<Joint> joint) {
+  ORTHODYN_DEMAND(joint != nullptr);
+  const std::string where =
+      joint->spec().source.empty() ? "ModelBuilder::AddJoint()" : joint->spec().source;
+  if (model_->FindJoint(joint->name())) {
+    throw ModelError(fmt::format("{}: joint '{}': a joint of that name exists already", where,
+                                 joint->name()));
+  }
+  const std::vector<BodyIndex>& bodies = joint->bodies();
+  for (size_t k = 0; k < bodies.size(); ++k) {
+    const BodyIndex b = bodies[k];
+    if (b != kWorld && (!b.is_valid() || b.value() >= model_->num_bodies())) {
+      throw ModelError(fmt::format("{}: joint '{}': unknown body index {} (the model has {} bodies)",
+                                   where, joint->name(), b.value(), model_->num_bodies()));
+    }
+    for (size_t l = 0; l < k; ++l) {
+      if (bodies[l] == b) {
+        throw ModelError(fmt::format("{}: joint '{}': connects {} to itself", where, joint->name(),
+                                     model_->BodyLabel(b)));
+      }
+    }
+  }
+  model_->row_offsets_.push_back(model_->num_joint_rows_);
+  model_->num_joint_rows_ += joint->num_rows();
+  model_->joints_.push_back(std::move(joint));
+  return JointIndex(model_->num_joints() - 1);
+}
+
+void ModelBuilder::AddForceElement(std::unique_ptr<ForceElement> element) {
+  ORTHODYN_DEMAND(element != nullptr);
+  model_->forces_.push_back(std::move(element));
+}
+
+void ModelBuilder::SetGravity(const Vec3& g) {
+  if (!g.allFinite()) {
+    throw ModelError(fmt::format("ModelBuilder::SetGravity(): gravity is not finite (got [{}])",
+                                 fmt::streamed(g.transpose())));
+  }
+  auto& forces = model_->forces_;
+  forces.erase(std::remove_if(forces.begin(), forces.end(),
+                              [](const auto& f) { return dynamic_cast<Gravity*>(f.get()); }),
+               forces.end());
+  model_->gravity_ = g;
+  if (!g.isZero(0.0)) forces.push_back(std::make_unique<Gravity>(g));
+}
+
+Model ModelBuilder::Build() && {
+  if (model_->bodies_.empty()) throw ModelError("ModelBuilder::Build(): the model has no bodies");
+  Model built = std::move(*model_);
+  model_.reset(new Model());
+  return built;
+}
+
+}  // namespace orthodyn

@@ -1,0 +1,10 @@
+target_include_directories(orthodyn PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_sources(orthodyn PRIVATE
+  src/cholmod_solver.cc
+  src/forward_dynamics.cc
+  src/joint_inputs.cc
+  src/kkt_structure.cc
+  src/rattle.cc
+  src/tangent_kkt_solver.cc
+  src/workspace.cc)

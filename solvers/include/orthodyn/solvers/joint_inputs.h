@@ -1,0 +1,36 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "orthodyn/core/joint.h"
+#include "orthodyn/export.h"
+
+namespace orthodyn {
+
+class Model;
+
+/// The JointInput of every joint of a model, pointing into a given x and ẋ (the world's entries
+/// point at the constant [I | 0] and 0). Sized once; Bind() only rewrites pointers.
+class ORTHODYN_EXPORT JointInputs {
+ public:
+  explicit JointInputs(const Model& model);
+  /// @pre x (and xdot, unless null) outlive every use of input().
+  void Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, double t);
+  const JointInput& input(int joint) const { return inputs_[static_cast<size_t>(joint)]; }
+
+ private:
+  const Model* model_;
+  std::vector<const double*> x_ptrs_, xdot_ptrs_;
+  std::vector<size_t> offsets_;
+  std::vector<JointInput> inputs_;
+};
+
+/// Φ of every joint, stacked in joint-row order.
+ORTHODYN_EXPORT void CalcJointResiduals(const Model& model, const JointInputs& inputs,
+                                        Eigen::Ref<Eigen::VectorXd> phi);
+/// The orthonormality residual r_kᵀ r_l − δ_kl (k ≤ l, order 00 01 02 11 12 22) of every body.
+ORTHODYN_EXPORT void CalcOrthonormalityResiduals(const Eigen::VectorXd& x,
+                                                 Eigen::Ref<Eigen::VectorXd> phi);
+
+}  // namespace orthodyn

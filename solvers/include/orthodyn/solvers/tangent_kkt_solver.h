@@ -1,0 +1,73 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "orthodyn/core/types.h"
+#include "orthodyn/export.h"
+#include "orthodyn/solvers/cholmod_solver.h"
+#include "orthodyn/solvers/kkt_structure.h"
+
+namespace orthodyn {
+
+class Model;
+class JointInputs;
+
+/// Solves the saddle-point system of the paper's equations at a configuration x̄,
+///
+///     [ M   Gᵀ ] [  u ]   [ r ]        M = blockdiag(N_b ⊗ I₃),
+///     [ G   0  ] [ −λ ] = [ s ],       G = [orthonormality rows; joint rows](x̄),
+///
+/// without ever inverting N (DESIGN §3, tangent-space elimination). Per body, u splits into a
+/// tangent part T ν (Ẋ = [R j(ω) | R v]) and a normal part [R S | 0] (S symmetric) that the body's
+/// own orthonormality rows fix; what remains is S = A M₆⁻¹ Aᵀ over the joint rows, A = G T, with
+/// M₆ the body's 6×6 tangent inertia (positive definite whenever J_G ≻ 0 and m > 0, also when N is
+/// indefinite). S is factored by CHOLMOD: analysed once at construction, factored once per
+/// Factorize(), and the factor serves every Solve() until the next Factorize().
+///
+/// Accuracy: the split assumes R̄ᵀR̄ = I; at a configuration that is orthonormal to ε the solution
+/// is exact to O(ε).
+class ORTHODYN_EXPORT TangentKktSolver {
+ public:
+  /// @throws ModelError naming the body if a body's tangent inertia is singular (zero principal
+  ///   moment), which this elimination cannot take.
+  TangentKktSolver(const Model& model, std::shared_ptr<const KktStructure> structure);
+
+  /// Evaluates the joint Jacobians at x (`inputs` bound to x) and factors S.
+  /// @throws NumericalError at time t naming the joint whose row broke the factorization.
+  void Factorize(const Eigen::VectorXd& x, const JointInputs& inputs, double t);
+
+  /// u and the joint multipliers μ for right-hand sides r (12 per body), s_orth (6 per body, in
+  /// the order of CalcOrthonormalityResiduals) and s_joint (one per joint row). Allocates nothing.
+  void Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_orth,
+             const Eigen::VectorXd& s_joint, Eigen::VectorXd* u, Eigen::VectorXd* mu);
+
+  /// The orthonormality multipliers as Λ_b = R̄_bᵀ [M u − r − G_jointᵀ μ]_R for every body, for a
+  /// (u, μ) that Solve() returned for the same r.
+  void RecoverLambda(const Eigen::VectorXd& u, const Eigen::VectorXd& r, const Eigen::VectorXd& mu,
+                     std::vector<Mat3>* Lambda) const;
+
+  /// out = G_joint v at the factored configuration (one entry per joint row).
+  void MultiplyJointJacobian(const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out) const;
+
+  int num_analyses() const { return cholmod_.num_analyses(); }
+  int num_factorizations() const { return cholmod_.num_factorizations(); }
+  const KktStructure& structure() const { return *structure_; }
+
+ private:
+  const Model* model_;
+  std::shared_ptr<const KktStructure> structure_;
+  CholmodSolver cholmod_;
+  std::vector<Mat3> R_;               // R̄ per body
+  std::vector<Eigen::MatrixXd> G_;    // per joint: m × 12 nb
+  std::vector<Eigen::MatrixXd> A_;    // per joint: m × 6 nb, G T
+  std::vector<Eigen::MatrixXd> Y_;    // per joint: 6 nb × m, M₆⁻¹ Aᵀ per body block
+  Eigen::MatrixXd block_;             // scratch for one S block
+  std::vector<Mat34> normal_;         // per body: the normal part [R S | 0]
+  std::vector<Vec6> nu_;              // per body: tangent velocity
+  mutable std::vector<Mat34> residual_;  // per body: M u − r − Gᵀμ, for RecoverLambda
+  Eigen::VectorXd sigma_, mu_rhs_;    // joint rows
+};
+
+}  // namespace orthodyn

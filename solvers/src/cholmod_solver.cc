@@ -1,0 +1,128 @@
+#include "orthodyn/solvers/cholmod_solver.h"
+
+#include <cholmod.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "orthodyn/core/error.h"
+
+namespace orthodyn {
+
+struct CholmodSolver::Impl {
+  cholmod_common common;
+  cholmod_sparse* A = nullptr;
+  cholmod_factor* L = nullptr;
+  cholmod_dense* B = nullptr;
+  // cholmod_solve2 keeps these between calls, so that repeated solves allocate nothing.
+  cholmod_dense* X = nullptr;
+  cholmod_dense* Y = nullptr;
+  cholmod_dense* E = nullptr;
+
+  Impl() {
+    cholmod_start(&common);
+    common.print = 0;  // the library never prints; statuses become messages
+    common.error_handler = nullptr;
+  }
+  ~Impl() {
+    cholmod_free_dense(&X, &common);
+    cholmod_free_dense(&Y, &common);
+    cholmod_free_dense(&E, &common);
+    cholmod_free_dense(&B, &common);
+    cholmod_free_factor(&L, &common);
+    cholmod_free_sparse(&A, &common);
+    cholmod_finish(&common);
+  }
+};
+
+namespace {
+std::string StatusText(int status) {
+  switch (status) {
+    case CHOLMOD_OK:
+      return "ok";
+    case CHOLMOD_NOT_POSDEF:
+      return "matrix not positive definite";
+    case CHOLMOD_OUT_OF_MEMORY:
+      return "out of memory";
+    case CHOLMOD_TOO_LARGE:
+      return "problem too large";
+    case CHOLMOD_INVALID:
+      return "invalid input";
+    case CHOLMOD_GPU_PROBLEM:
+      return "GPU problem";
+    case CHOLMOD_NOT_INSTALLED:
+      return "method not installed";
+    case CHOLMOD_DSMALL:
+      return "diagonal entry tiny";
+    default:
+      return fmt::format("status {}", status);
+  }
+}
+}  // namespace
+
+CholmodSolver::CholmodSolver() : impl_(std::make_unique<Impl>()) {}
+CholmodSolver::~CholmodSolver() = default;
+
+void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr,
+                            const std::vector<int>& row_index) {
+  ORTHODYN_DEMAND(static_cast<int>(col_ptr.size()) == n + 1);
+  cholmod_common* c = &impl_->common;
+  cholmod_free_factor(&impl_->L, c);
+  cholmod_free_sparse(&impl_->A, c);
+  cholmod_free_dense(&impl_->B, c);
+  const size_t nnz = row_index.size();
+  impl_->A = cholmod_allocate_sparse(static_cast<size_t>(n), static_cast<size_t>(n), nnz,
+                                     /*sorted=*/1, /*packed=*/1, /*stype=*/-1, CHOLMOD_REAL, c);
+  if (impl_->A == nullptr) {
+    throw std::runtime_error(
+        fmt::format("CholmodSolver::Analyze(): {}", StatusText(c->status)));
+  }
+  std::copy(col_ptr.begin(), col_ptr.end(), static_cast<int*>(impl_->A->p));
+  std::copy(row_index.begin(), row_index.end(), static_cast<int*>(impl_->A->i));
+  std::fill_n(static_cast<double*>(impl_->A->x), nnz, 0.0);
+  impl_->L = cholmod_analyze(impl_->A, c);
+  if (impl_->L == nullptr || c->status < CHOLMOD_OK) {
+    throw std::runtime_error(fmt::format("CholmodSolver::Analyze(): symbolic analysis failed: {}",
+                                         StatusText(c->status)));
+  }
+  impl_->B = cholmod_zeros(static_cast<size_t>(n), 1, CHOLMOD_REAL, c);
+  ++num_analyses_;
+}
+
+double* CholmodSolver::values() { return static_cast<double*>(impl_->A->x); }
+
+FactorStatus CholmodSolver::Factorize() {
+  cholmod_common* c = &impl_->common;
+  ORTHODYN_DEMAND(impl_->L != nullptr);
+  cholmod_factorize(impl_->A, impl_->L, c);
+  ++num_factorizations_;
+  FactorStatus status;
+  if (c->status != CHOLMOD_OK || impl_->L->minor < impl_->L->n) {
+    status.ok = false;
+    const size_t minor = impl_->L->minor;
+    if (minor < impl_->L->n) {
+      const int* perm = static_cast<const int*>(impl_->L->Perm);
+      status.failed_row = perm != nullptr ? perm[minor] : static_cast<int>(minor);
+    }
+    status.message = StatusText(c->status == CHOLMOD_OK ? CHOLMOD_NOT_POSDEF : c->status);
+  }
+  return status;
+}
+
+void CholmodSolver::Solve(const double* b, double* x) {
+  cholmod_common* c = &impl_->common;
+  const size_t n = impl_->L->n;
+  std::memcpy(impl_->B->x, b, n * sizeof(double));
+  cholmod_solve2(CHOLMOD_A, impl_->L, impl_->B, nullptr, &impl_->X, nullptr, &impl_->Y, &impl_->E,
+                 c);
+  ORTHODYN_DEMAND(impl_->X != nullptr);
+  std::memcpy(x, impl_->X->x, n * sizeof(double));
+}
+
+std::string CholmodSolver::method() const {
+  if (impl_->L == nullptr) return "none";
+  return impl_->L->is_super ? "supernodal" : "simplicial";
+}
+
+}  // namespace orthodyn

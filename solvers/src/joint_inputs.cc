@@ -1,0 +1,64 @@
+#include "orthodyn/solvers/joint_inputs.h"
+
+#include "orthodyn/core/model.h"
+
+namespace orthodyn {
+namespace {
+// vec([I | 0]) and vec(0): the world's coordinates and velocity.
+constexpr double kWorldX[kBodyCoords] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+constexpr double kWorldXdot[kBodyCoords] = {};
+}  // namespace
+
+JointInputs::JointInputs(const Model& model) : model_(&model) {
+  size_t total = 0;
+  for (int j = 0; j < model.num_joints(); ++j) {
+    offsets_.push_back(total);
+    total += static_cast<size_t>(model.joint(JointIndex(j)).num_bodies());
+  }
+  x_ptrs_.assign(total, kWorldX);
+  xdot_ptrs_.assign(total, kWorldXdot);
+  inputs_.resize(static_cast<size_t>(model.num_joints()));
+}
+
+void JointInputs::Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, double t) {
+  for (int j = 0; j < model_->num_joints(); ++j) {
+    const Joint& joint = model_->joint(JointIndex(j));
+    const size_t off = offsets_[static_cast<size_t>(j)];
+    for (int k = 0; k < joint.num_bodies(); ++k) {
+      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
+      const size_t i = off + static_cast<size_t>(k);
+      if (b == kWorld) {
+        x_ptrs_[i] = kWorldX;
+        xdot_ptrs_[i] = kWorldXdot;
+      } else {
+        x_ptrs_[i] = x.data() + kBodyCoords * b.value();
+        xdot_ptrs_[i] = xdot != nullptr ? xdot->data() + kBodyCoords * b.value() : nullptr;
+      }
+    }
+    JointInput& in = inputs_[static_cast<size_t>(j)];
+    in.t = t;
+    in.x = x_ptrs_.data() + off;
+    in.xdot = xdot != nullptr ? xdot_ptrs_.data() + off : nullptr;
+  }
+}
+
+void CalcJointResiduals(const Model& model, const JointInputs& inputs,
+                        Eigen::Ref<Eigen::VectorXd> phi) {
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joint(JointIndex(j));
+    joint.CalcResidual(inputs.input(j),
+                       phi.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows()));
+  }
+}
+
+void CalcOrthonormalityResiduals(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> phi) {
+  const Eigen::Index nb = x.size() / kBodyCoords;
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    const Eigen::Map<const Mat34> X(x.data() + kBodyCoords * b);
+    const Mat3 C = X.leftCols<3>().transpose() * X.leftCols<3>() - Mat3::Identity();
+    phi.segment<kOrthonormalityRows>(kOrthonormalityRows * b) << C(0, 0), C(0, 1), C(0, 2),
+        C(1, 1), C(1, 2), C(2, 2);
+  }
+}
+
+}  // namespace orthodyn

@@ -1,0 +1,246 @@
+#include "orthodyn/solvers/tangent_kkt_solver.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "orthodyn/core/error.h"
+#include "orthodyn/core/math.h"
+#include "orthodyn/core/model.h"
+#include "orthodyn/solvers/joint_inputs.h"
+
+namespace orthodyn {
+namespace {
+
+// (k, l) of the orthonormality rows, in the order of CalcOrthonormalityResiduals.
+constexpr int kOrthK[kOrthonormalityRows] = {0, 0, 0, 1, 1, 2};
+constexpr int kOrthL[kOrthonormalityRows] = {0, 1, 2, 1, 2, 2};
+
+// A = G T for one body block: T ν = vec([R j(ω) | R v]), so the ω columns are −Σ_k (G_{r_k} R) j(e_k)
+// and the v columns G_a R.
+void TangentJacobian(const Eigen::Ref<const Eigen::MatrixXd>& G, const Mat3& R,
+                     Eigen::Ref<Eigen::MatrixXd> A) {
+  A.leftCols<3>().setZero();
+  for (int k = 0; k < 3; ++k) {
+    A.leftCols<3>().noalias() -= (G.middleCols<3>(3 * k) * R) * Skew(Vec3::Unit(k));
+  }
+  A.rightCols<3>().noalias() = G.middleCols<3>(9) * R;
+}
+
+// ⟨Z, T e_i⟩ for the six tangent directions: (vee(B − Bᵀ), Rᵀ z_a) with B = Rᵀ Z_R.
+Vec6 ProjectOnTangent(const Mat34& Z, const Mat3& R) {
+  Vec6 out;
+  const Mat3 B = R.transpose() * Z.leftCols<3>();
+  out.head<3>() = 2.0 * Vee(B);
+  out.tail<3>() = R.transpose() * Z.col(3);
+  return out;
+}
+
+}  // namespace
+
+TangentKktSolver::TangentKktSolver(const Model& model,
+                                   std::shared_ptr<const KktStructure> structure)
+    : model_(&model), structure_(std::move(structure)) {
+  const int nb = model.num_bodies();
+  for (int b = 0; b < nb; ++b) {
+    const Body& body = model.body(BodyIndex(b));
+    if (!body.has_definite_tangent_inertia()) {
+      const Vec3& p = body.principal_moments();
+      throw ModelError(fmt::format(
+          "TangentKktSolver: body '{}': zero principal moment (principal moments {:.6g}, {:.6g}, "
+          "{:.6g} kg m²): the motion about that axis has no inertia, and the tangent-space "
+          "solver needs every J_G positive definite",
+          body.name(), p(0), p(1), p(2)));
+    }
+  }
+  R_.assign(static_cast<size_t>(nb), Mat3::Identity());
+  normal_.assign(static_cast<size_t>(nb), Mat34::Zero());
+  nu_.assign(static_cast<size_t>(nb), Vec6::Zero());
+  residual_.assign(static_cast<size_t>(nb), Mat34::Zero());
+  int max_rows = 0;
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joint(JointIndex(j));
+    const int m = joint.num_rows();
+    const int k = joint.num_bodies();
+    max_rows = std::max(max_rows, m);
+    G_.emplace_back(Eigen::MatrixXd::Zero(m, kBodyCoords * k));
+    A_.emplace_back(Eigen::MatrixXd::Zero(m, kTangentDim * k));
+    Y_.emplace_back(Eigen::MatrixXd::Zero(kTangentDim * k, m));
+  }
+  block_.setZero(max_rows, max_rows);
+  sigma_.setZero(structure_->num_rows);
+  mu_rhs_.setZero(structure_->num_rows);
+  if (structure_->num_rows > 0) {
+    cholmod_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index);
+  }
+}
+
+void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& inputs, double t) {
+  const Model& model = *model_;
+  for (int b = 0; b < model.num_bodies(); ++b) {
+    R_[static_cast<size_t>(b)] = Eigen::Map<const Mat34>(x.data() + kBodyCoords * b).leftCols<3>();
+  }
+  if (structure_->num_rows == 0) return;  // no joints: nothing couples the bodies
+
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joint(JointIndex(j));
+    Eigen::MatrixXd& G = G_[static_cast<size_t>(j)];
+    joint.CalcJacobian(inputs.input(j), G);
+    for (int k = 0; k < joint.num_bodies(); ++k) {
+      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
+      auto A = A_[static_cast<size_t>(j)].middleCols<kTangentDim>(kTangentDim * k);
+      auto Y = Y_[static_cast<size_t>(j)].middleRows<kTangentDim>(kTangentDim * k);
+      if (b == kWorld) {
+        A.setZero();
+        Y.setZero();
+        continue;
+      }
+      TangentJacobian(G.middleCols<kBodyCoords>(kBodyCoords * k), R_[static_cast<size_t>(b.value())],
+                      A);
+      Y = A.transpose();
+      model.body(b).tangent_inertia_llt().solveInPlace(Y);
+    }
+  }
+
+  double* values = cholmod_.values();
+  std::fill_n(values, structure_->row_index.size(), 0.0);
+  for (const KktStructure::Coupling& c : structure_->couplings) {
+    const auto& A_r = A_[static_cast<size_t>(c.row_joint)];
+    const auto& Y_c = Y_[static_cast<size_t>(c.col_joint)];
+    const auto m_r = A_r.rows();
+    const auto m_c = Y_c.cols();
+    auto block = block_.topLeftCorner(m_r, m_c);
+    block.noalias() = A_r.middleCols<kTangentDim>(kTangentDim * c.row_slot) *
+                      Y_c.middleRows<kTangentDim>(kTangentDim * c.col_slot);
+    for (Eigen::Index ci = 0; ci < m_c; ++ci) {
+      const int start = c.col_start[static_cast<size_t>(ci)];
+      for (Eigen::Index ri = c.diagonal() ? ci : 0; ri < m_r; ++ri) {
+        values[start + ri] += block(ri, ci);
+      }
+    }
+  }
+
+  const FactorStatus status = cholmod_.Factorize();
+  if (!status.ok) {
+    std::string element = "joint constraints";
+    if (status.failed_row >= 0) {
+      const int j = structure_->row_joint[static_cast<size_t>(status.failed_row)];
+      element = fmt::format("joint '{}'", model.joint(JointIndex(j)).name());
+    }
+    throw NumericalError(
+        fmt::format("t = {:.6g}: factorization of the joint-constraint matrix failed ({}) at a "
+                    "row of {}: its constraint rows are redundant with those of other joints or "
+                    "the mechanism is singular here",
+                    t, status.message, element),
+        t, element);
+  }
+}
+
+void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_orth,
+                             const Eigen::VectorXd& s_joint, Eigen::VectorXd* u,
+                             Eigen::VectorXd* mu) {
+  const Model& model = *model_;
+  const int nb = model.num_bodies();
+  for (int b = 0; b < nb; ++b) {
+    const Body& body = model.body(BodyIndex(b));
+    const Mat3& R = R_[static_cast<size_t>(b)];
+    // The body's orthonormality rows fix the normal part: G_orth [R S | 0] = 2 S (entries k ≤ l).
+    Mat3 S;
+    for (int row = 0; row < kOrthonormalityRows; ++row) {
+      const double value = 0.5 * s_orth(kOrthonormalityRows * b + row);
+      S(kOrthK[row], kOrthL[row]) = value;
+      S(kOrthL[row], kOrthK[row]) = value;
+    }
+    Mat34& normal = normal_[static_cast<size_t>(b)];
+    normal.leftCols<3>().noalias() = R * S;
+    normal.col(3).setZero();
+    const Mat34 Z = Eigen::Map<const Mat34>(r.data() + kBodyCoords * b) - normal * body.N();
+    nu_[static_cast<size_t>(b)] = body.tangent_inertia_llt().solve(ProjectOnTangent(Z, R));
+  }
+
+  const int m = structure_->num_rows;
+  if (m > 0) {
+    // Joint rows: A ν = s − G (normal part); S μ = that − A M₆⁻¹ ρ.
+    for (int j = 0; j < model.num_joints(); ++j) {
+      const Joint& joint = model.joint(JointIndex(j));
+      const int off = model.joint_row_offset(JointIndex(j));
+      auto rhs = mu_rhs_.segment(off, joint.num_rows());
+      rhs = s_joint.segment(off, joint.num_rows());
+      for (int k = 0; k < joint.num_bodies(); ++k) {
+        const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
+        if (b == kWorld) continue;
+        const auto& G = G_[static_cast<size_t>(j)];
+        const Eigen::Map<const Vec12> normal(normal_[static_cast<size_t>(b.value())].data());
+        rhs.noalias() -= G.middleCols<kBodyCoords>(kBodyCoords * k) * normal;
+        rhs.noalias() -= A_[static_cast<size_t>(j)].middleCols<kTangentDim>(kTangentDim * k) *
+                         nu_[static_cast<size_t>(b.value())];
+      }
+    }
+    cholmod_.Solve(mu_rhs_.data(), mu->data());
+    for (int j = 0; j < model.num_joints(); ++j) {
+      const Joint& joint = model.joint(JointIndex(j));
+      const auto mu_j = mu->segment(model.joint_row_offset(JointIndex(j)), joint.num_rows());
+      for (int k = 0; k < joint.num_bodies(); ++k) {
+        const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
+        if (b == kWorld) continue;
+        nu_[static_cast<size_t>(b.value())].noalias() +=
+            Y_[static_cast<size_t>(j)].middleRows<kTangentDim>(kTangentDim * k) * mu_j;
+      }
+    }
+  }
+
+  for (int b = 0; b < nb; ++b) {
+    const Mat3& R = R_[static_cast<size_t>(b)];
+    const Vec6& nu = nu_[static_cast<size_t>(b)];
+    Eigen::Map<Mat34> U(u->data() + kBodyCoords * b);
+    U = normal_[static_cast<size_t>(b)];
+    U.leftCols<3>().noalias() += R * Skew(nu.head<3>());
+    U.col(3).noalias() += R * nu.tail<3>();
+  }
+}
+
+void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::VectorXd& r,
+                                     const Eigen::VectorXd& mu, std::vector<Mat3>* Lambda) const {
+  const Model& model = *model_;
+  const int nb = model.num_bodies();
+  Lambda->resize(static_cast<size_t>(nb));
+  std::vector<Mat34>& residual = residual_;
+  for (int b = 0; b < nb; ++b) {
+    residual[static_cast<size_t>(b)] =
+        Eigen::Map<const Mat34>(u.data() + kBodyCoords * b) * model.body(BodyIndex(b)).N() -
+        Eigen::Map<const Mat34>(r.data() + kBodyCoords * b);
+  }
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joint(JointIndex(j));
+    const auto mu_j = mu.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows());
+    for (int k = 0; k < joint.num_bodies(); ++k) {
+      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
+      if (b == kWorld) continue;
+      const Vec12 force = G_[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k)
+                              .transpose() * mu_j;
+      residual[static_cast<size_t>(b.value())] -= Eigen::Map<const Mat34>(force.data());
+    }
+  }
+  for (int b = 0; b < nb; ++b) {
+    (*Lambda)[static_cast<size_t>(b)] =
+        R_[static_cast<size_t>(b)].transpose() * residual[static_cast<size_t>(b)].leftCols<3>();
+  }
+}
+
+void TangentKktSolver::MultiplyJointJacobian(const Eigen::VectorXd& v,
+                                             Eigen::Ref<Eigen::VectorXd> out) const {
+  const Model& model = *model_;
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joint(JointIndex(j));
+    auto out_j = out.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows());
+    out_j.setZero();
+    for (int k = 0; k < joint.num_bodies(); ++k) {
+      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
+      if (b == kWorld) continue;
+      out_j.noalias() += G_[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k) *
+                         v.segment<kBodyCoords>(kBodyCoords * b.value());
+    }
+  }
+}
+
+}  // namespace orthodyn
