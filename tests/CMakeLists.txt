@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# orthodyn_add_test(<name> SOURCES ...): one executable per test file, mirroring the library layout;
+# every TEST in it becomes its own ctest entry.
+function(orthodyn_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE orthodyn::orthodyn GTest::gtest GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  orthodyn_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+orthodyn_add_test(core_test SOURCES
+  core/body_test.cc
+  core/state_test.cc
+  core/invariants_test.cc)
+orthodyn_add_test(solvers_test SOURCES
+  solvers/tangent_kkt_solver_test.cc
+  solvers/forward_dynamics_test.cc
+  solvers/rattle_test.cc)
+orthodyn_add_test(integration_test SOURCES
+  integration/symmetric_top_test.cc
+  integration/free_body_test.cc)
+
+add_subdirectory(consumer)

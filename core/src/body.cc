@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -38,10 +39,7 @@ Body::Body(std::string name, double mass, const Vec3& com, const Mat3& inertia_G
   M6_.topRightCorner<3, 3>() = m * Skew(c);
   M6_.bottomLeftCorner<3, 3>() = -m * Skew(c);
   M6_.bottomRightCorner<3, 3>() = m * Mat3::Identity();
-  if (tangent_definite_) {
-    M6_llt_.compute(M6_);
-    tangent_definite_ = M6_llt_.info() == Eigen::Success;
-  }
+  if (tangent_definite_) tangent_definite_ = Eigen::LLT<Mat6>(M6_).info() == Eigen::Success;
 }
 
 void Body::Validate(const Mat3& J) {

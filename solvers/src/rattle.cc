@@ -13,6 +13,9 @@
 namespace orthodyn {
 namespace {
 
+// How far above the tolerance a stagnating Newton residual may sit and still count as round-off.
+constexpr double kRoundOffFloor = 16.0;
+
 double MaxAbs(const Eigen::VectorXd& v) { return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff(); }
 
 double OrthonormalityVelocityResidual(const State& state) {
@@ -82,17 +85,26 @@ void Rattle::Step(State* state, double h) {
 
   ws.rhs.setZero();
   int iterations = 0;
-  double residual = 0.0;
+  double residual = 0.0;  // max |Φ|
+  double scaled = 0.0;    // the same with joint rows relative to the size of the coordinates
   for (;;) {
     ws.x_trial = state->x;
     ws.x_trial.noalias() += h * ws.u;
     ws.inputs.Bind(ws.x_trial, nullptr, t + h);
     CalcOrthonormalityResiduals(ws.x_trial, ws.phi_orth);
     CalcJointResiduals(model, ws.inputs, ws.phi_joint);
-    residual = std::max(MaxAbs(ws.phi_orth), MaxAbs(ws.phi_joint));
-    const double tolerance = options_.newton_tolerance * std::max(1.0, MaxAbs(ws.x_trial));
-    if (residual <= tolerance) break;
-    if (iterations == options_.max_newton_iterations || !std::isfinite(residual)) {
+    // Orthonormality rows are dimensionless; joint rows are lengths whose round-off grows with the
+    // size of the coordinates, so their tolerance scales with max |x|.
+    const double previous = scaled;
+    const double length_scale = std::max(1.0, MaxAbs(ws.x_trial));
+    const double orth = MaxAbs(ws.phi_orth), joint = MaxAbs(ws.phi_joint);
+    residual = std::max(orth, joint);
+    scaled = std::max(orth, joint / length_scale);
+    const double tolerance = options_.newton_tolerance;
+    if (scaled <= tolerance) break;
+    // Near round-off the residual stops shrinking; that is convergence, not failure.
+    if (iterations > 0 && scaled > 0.5 * previous && scaled <= kRoundOffFloor * tolerance) break;
+    if (iterations == options_.max_newton_iterations || !std::isfinite(scaled)) {
       const std::string element = ElementWithLargestResidual();
       throw NumericalError(
           fmt::format("t = {:.6g}: RATTLE: Newton on the position constraints did not converge in "

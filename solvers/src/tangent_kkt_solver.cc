@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 
 #include "orthodyn/core/error.h"
@@ -16,24 +17,44 @@ namespace {
 constexpr int kOrthK[kOrthonormalityRows] = {0, 0, 0, 1, 1, 2};
 constexpr int kOrthL[kOrthonormalityRows] = {0, 1, 2, 1, 2, 2};
 
-// A = G T for one body block: T ν = vec([R j(ω) | R v]), so the ω columns are −Σ_k (G_{r_k} R) j(e_k)
+// A = G T for one body block: T ν = vec([Q j(ω) | R v]), so the ω columns are −Σ_k (G_{r_k} Q) j(e_k)
 // and the v columns G_a R.
-void TangentJacobian(const Eigen::Ref<const Eigen::MatrixXd>& G, const Mat3& R,
+void TangentJacobian(const Eigen::Ref<const Eigen::MatrixXd>& G, const Mat3& Q, const Mat3& R,
                      Eigen::Ref<Eigen::MatrixXd> A) {
   A.leftCols<3>().setZero();
   for (int k = 0; k < 3; ++k) {
-    A.leftCols<3>().noalias() -= (G.middleCols<3>(3 * k) * R) * Skew(Vec3::Unit(k));
+    A.leftCols<3>().noalias() -= (G.middleCols<3>(3 * k) * Q) * Skew(Vec3::Unit(k));
   }
   A.rightCols<3>().noalias() = G.middleCols<3>(9) * R;
 }
 
-// ⟨Z, T e_i⟩ for the six tangent directions: (vee(B − Bᵀ), Rᵀ z_a) with B = Rᵀ Z_R.
-Vec6 ProjectOnTangent(const Mat34& Z, const Mat3& R) {
+// ⟨Z, T e_i⟩ for the six tangent directions: (vee(B − Bᵀ), Rᵀ z_a) with B = Qᵀ Z_R.
+Vec6 ProjectOnTangent(const Mat34& Z, const Mat3& Q, const Mat3& R) {
   Vec6 out;
-  const Mat3 B = R.transpose() * Z.leftCols<3>();
+  const Mat3 B = Q.transpose() * Z.leftCols<3>();
   out.head<3>() = 2.0 * Vee(B);
   out.tail<3>() = R.transpose() * Z.col(3);
   return out;
+}
+
+// M₆ = Tᵀ (N ⊗ I₃) T for T ν = vec([Q j(ω) | R v]) at a configuration where R is orthonormal only
+// to round-off: ½ νᵀ M₆ ν = ½ tr(Ẋ N Ẋᵀ) = ½ tr(j(ω) K0 j(ω)ᵀ QᵀQ) + m vᵀ j(ω) c + ½ m vᵀ RᵀR v
+// (RᵀQ = I exactly). At RᵀR = I this is Body::tangent_inertia(); using that constant instead makes
+// the energy of a free body drift by about 1e-15 per step, a bias of the mass of order |RᵀR − I|.
+Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
+  Mat6 M6 = body.tangent_inertia();
+  const Mat3 D = Q.transpose() * Q;
+  const Mat3& K0 = body.K0();
+  for (int i = 0; i < 3; ++i) {
+    const Mat3 left = Skew(Vec3::Unit(i)) * K0;
+    for (int k = i; k < 3; ++k) {
+      const double value = (left * Skew(Vec3::Unit(k)).transpose() * D).trace();
+      M6(i, k) = value;
+      M6(k, i) = value;
+    }
+  }
+  M6.bottomRightCorner<3, 3>() = body.mass() * (R.transpose() * R);
+  return M6;
 }
 
 }  // namespace
@@ -54,6 +75,8 @@ TangentKktSolver::TangentKktSolver(const Model& model,
     }
   }
   R_.assign(static_cast<size_t>(nb), Mat3::Identity());
+  Q_.assign(static_cast<size_t>(nb), Mat3::Identity());
+  for (int b = 0; b < nb; ++b) M6_llt_.emplace_back(model.body(BodyIndex(b)).tangent_inertia());
   normal_.assign(static_cast<size_t>(nb), Mat34::Zero());
   nu_.assign(static_cast<size_t>(nb), Vec6::Zero());
   residual_.assign(static_cast<size_t>(nb), Mat34::Zero());
@@ -78,7 +101,11 @@ TangentKktSolver::TangentKktSolver(const Model& model,
 void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& inputs, double t) {
   const Model& model = *model_;
   for (int b = 0; b < model.num_bodies(); ++b) {
-    R_[static_cast<size_t>(b)] = Eigen::Map<const Mat34>(x.data() + kBodyCoords * b).leftCols<3>();
+    const Mat3 R = Eigen::Map<const Mat34>(x.data() + kBodyCoords * b).leftCols<3>();
+    const Mat3 Q = R.inverse().transpose();
+    R_[static_cast<size_t>(b)] = R;
+    Q_[static_cast<size_t>(b)] = Q;
+    M6_llt_[static_cast<size_t>(b)].compute(TangentInertiaAt(model.body(BodyIndex(b)), Q, R));
   }
   if (structure_->num_rows == 0) return;  // no joints: nothing couples the bodies
 
@@ -95,10 +122,10 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
         Y.setZero();
         continue;
       }
-      TangentJacobian(G.middleCols<kBodyCoords>(kBodyCoords * k), R_[static_cast<size_t>(b.value())],
-                      A);
+      const auto ib = static_cast<size_t>(b.value());
+      TangentJacobian(G.middleCols<kBodyCoords>(kBodyCoords * k), Q_[ib], R_[ib], A);
       Y = A.transpose();
-      model.body(b).tangent_inertia_llt().solveInPlace(Y);
+      M6_llt_[ib].solveInPlace(Y);
     }
   }
 
@@ -144,7 +171,8 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
   for (int b = 0; b < nb; ++b) {
     const Body& body = model.body(BodyIndex(b));
     const Mat3& R = R_[static_cast<size_t>(b)];
-    // The body's orthonormality rows fix the normal part: G_orth [R S | 0] = 2 S (entries k ≤ l).
+    const Mat3& Q = Q_[static_cast<size_t>(b)];
+    // The body's orthonormality rows fix the normal part: G_orth [Q S | 0] = 2 S (entries k ≤ l).
     Mat3 S;
     for (int row = 0; row < kOrthonormalityRows; ++row) {
       const double value = 0.5 * s_orth(kOrthonormalityRows * b + row);
@@ -152,10 +180,11 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
       S(kOrthL[row], kOrthK[row]) = value;
     }
     Mat34& normal = normal_[static_cast<size_t>(b)];
-    normal.leftCols<3>().noalias() = R * S;
+    normal.leftCols<3>().noalias() = Q * S;
     normal.col(3).setZero();
     const Mat34 Z = Eigen::Map<const Mat34>(r.data() + kBodyCoords * b) - normal * body.N();
-    nu_[static_cast<size_t>(b)] = body.tangent_inertia_llt().solve(ProjectOnTangent(Z, R));
+    nu_[static_cast<size_t>(b)] =
+        M6_llt_[static_cast<size_t>(b)].solve(ProjectOnTangent(Z, Q, R));
   }
 
   const int m = structure_->num_rows;
@@ -194,7 +223,7 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
     const Vec6& nu = nu_[static_cast<size_t>(b)];
     Eigen::Map<Mat34> U(u->data() + kBodyCoords * b);
     U = normal_[static_cast<size_t>(b)];
-    U.leftCols<3>().noalias() += R * Skew(nu.head<3>());
+    U.leftCols<3>().noalias() += Q_[static_cast<size_t>(b)] * Skew(nu.head<3>());
     U.col(3).noalias() += R * nu.tail<3>();
   }
 }
@@ -222,8 +251,9 @@ void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::Vect
     }
   }
   for (int b = 0; b < nb; ++b) {
+    // The orthonormality forces are exactly vec([R̄ Λ | 0]), and R̄⁻¹ = Qᵀ.
     (*Lambda)[static_cast<size_t>(b)] =
-        R_[static_cast<size_t>(b)].transpose() * residual[static_cast<size_t>(b)].leftCols<3>();
+        Q_[static_cast<size_t>(b)].transpose() * residual[static_cast<size_t>(b)].leftCols<3>();
   }
 }
 

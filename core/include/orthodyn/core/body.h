@@ -1,6 +1,5 @@
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <string>
 #include <vector>
 
@@ -62,8 +61,6 @@ class ORTHODYN_EXPORT Body {
   const Vec3& principal_moments() const { return principal_moments_; }
   /// True when the tangent inertia is positive definite (no zero principal moment).
   bool has_definite_tangent_inertia() const { return tangent_definite_; }
-  /// Solves tangent_inertia() · y = b. @pre has_definite_tangent_inertia().
-  const Eigen::LLT<Mat6>& tangent_inertia_llt() const { return M6_llt_; }
   /// Non-fatal findings (triangle inequality violated, zero principal moment), one sentence each.
   const std::vector<std::string>& warnings() const { return warnings_; }
 
@@ -76,7 +73,6 @@ class ORTHODYN_EXPORT Body {
   Mat3 J_G_, J_A_, K0_;
   Mat4 N_;
   Mat6 M6_;
-  Eigen::LLT<Mat6> M6_llt_;
   Vec3 principal_moments_;
   bool tangent_definite_ = false;
   std::vector<std::string> warnings_;

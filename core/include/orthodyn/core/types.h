@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products, used with every Vec3
 #include <cstdint>
 #include <functional>
 #include <limits>

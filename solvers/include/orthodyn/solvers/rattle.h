@@ -10,9 +10,10 @@ class Model;
 struct State;
 
 struct RattleOptions {
-  /// Newton on Φ(x_{n+1}) = 0 stops when max |Φ| ≤ tolerance · max(1, max |x|): near round-off,
-  /// which RATTLE needs for energy and momentum to be conserved to round-off.
-  double newton_tolerance = 1e-14;
+  /// Newton on Φ(x_{n+1}) = 0 stops when max |Φ| ≤ tolerance · max(1, max |x|), or when the
+  /// residual stagnates within a small factor of that (round-off). The default is a few units of
+  /// round-off: RATTLE conserves energy and momentum to round-off only when Φ = 0 is solved so.
+  double newton_tolerance = 1e-15;
   int max_newton_iterations = 50;
   /// Track the energy error every step (where energy is defined).
   bool track_energy = true;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <memory>
 #include <vector>
@@ -26,8 +27,11 @@ class JointInputs;
 /// indefinite). S is factored by CHOLMOD: analysed once at construction, factored once per
 /// Factorize(), and the factor serves every Solve() until the next Factorize().
 ///
-/// Accuracy: the split assumes R̄ᵀR̄ = I; at a configuration that is orthonormal to ε the solution
-/// is exact to O(ε).
+/// R̄ is orthonormal only to Newton tolerance, so the split uses Q = R̄⁻ᵀ for the rotational
+/// directions: δR = Q j(ω) is exactly in the null space of the orthonormality rows at R̄, and
+/// δR = Q S is fixed by them exactly (G_orth vec([Q S | 0]) = 2 S), and M₆ = Tᵀ M T is formed at
+/// R̄ itself. The solve is then exact for any R̄ near the rotations; with the split taken at
+/// R̄ᵀR̄ = I instead, the energy of a free body drifts by about 1e-15 per step.
 class ORTHODYN_EXPORT TangentKktSolver {
  public:
   /// @throws ModelError naming the body if a body's tangent inertia is singular (zero principal
@@ -60,6 +64,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::shared_ptr<const KktStructure> structure_;
   CholmodSolver cholmod_;
   std::vector<Mat3> R_;               // R̄ per body
+  std::vector<Mat3> Q_;               // R̄⁻ᵀ per body
+  std::vector<Eigen::LLT<Mat6>> M6_llt_;  // per body: Tᵀ M T at R̄
   std::vector<Eigen::MatrixXd> G_;    // per joint: m × 12 nb
   std::vector<Eigen::MatrixXd> A_;    // per joint: m × 6 nb, G T
   std::vector<Eigen::MatrixXd> Y_;    // per joint: 6 nb × m, M₆⁻¹ Aᵀ per body block

@@ -1,0 +1,74 @@
+#include "orthodyn/solvers/rattle.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "orthodyn/core/error.h"
+#include "testing/scenes.h"
+
+namespace orthodyn {
+namespace {
+
+using ::testing::HasSubstr;
+
+Model HeavyTop() {
+  ModelBuilder builder;
+  const BodyIndex top =
+      builder.AddBody(Body("top", 2.0, Vec3(0.0, 0.0, 0.4), Vec3(0.3, 0.3, 0.5).asDiagonal()));
+  builder.AddJoint(testing::Spherical("pivot", kWorld, top, Vec3::Zero(), Vec3::Zero()));
+  builder.SetGravity(Vec3(0.0, 0.0, -9.81));
+  return std::move(builder).Build();
+}
+
+State SpinningTop(const Model& model) {
+  State s(model);
+  s.SetBody(BodyIndex(0), ExpSkew(Vec3(0.3, 0.0, 0.0)), Vec3::Zero(), Vec3(0.1, 0.2, 20.0),
+            Vec3::Zero(), VelocityFrame::kBodyAxes);
+  return s;
+}
+
+TEST(Rattle, AnalysesOnceAndFactorsOncePerStep) {
+  const Model model = HeavyTop();
+  State s = SpinningTop(model);
+  Rattle rattle(model);
+  for (int n = 0; n < 1000; ++n) rattle.Step(&s, 1e-3);
+  const IntegratorStats& stats = rattle.stats();
+  EXPECT_EQ(stats.steps, 1000);
+  EXPECT_EQ(stats.symbolic_analyses, 1);
+  // One factorization at x_{n+1} per step, serving that step's velocity projection and the next
+  // step's Newton iteration, plus the one at the initial state.
+  EXPECT_EQ(stats.numeric_factorizations, 1001);
+  EXPECT_LE(stats.max_position_residual, 1e-13);
+  EXPECT_LE(stats.max_velocity_residual, 1e-12);
+}
+
+TEST(Rattle, NewtonFailureReportsTimeIterationsAndResidual) {
+  const Model model = HeavyTop();
+  State s = SpinningTop(model);
+  RattleOptions options;
+  options.max_newton_iterations = 3;
+  Rattle rattle(model, options);
+  s.t = 0.25;
+  try {
+    rattle.Step(&s, 0.5);  // 10 rad per step: simplified Newton cannot converge in 3 iterations
+    FAIL() << "expected a NumericalError";
+  } catch (const NumericalError& e) {
+    EXPECT_DOUBLE_EQ(e.time(), 0.25);
+    EXPECT_EQ(e.iterations(), 3);
+    EXPECT_GT(e.residual(), 1e-10);
+    EXPECT_THAT(e.what(), HasSubstr("t = 0.25: RATTLE: Newton on the position constraints did not "
+                                    "converge in 3 iterations"));
+    EXPECT_THAT(e.element(), HasSubstr("top"));
+  }
+}
+
+TEST(Rattle, RejectsAReflectedInitialState) {
+  const Model model = HeavyTop();
+  State s(model);
+  s.X(BodyIndex(0)).col(0) *= -1.0;
+  Rattle rattle(model);
+  EXPECT_THROW(rattle.Step(&s, 1e-3), StateError);
+}
+
+}  // namespace
+}  // namespace orthodyn

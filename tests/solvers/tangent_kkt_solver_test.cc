@@ -1,0 +1,156 @@
+#include "orthodyn/solvers/tangent_kkt_solver.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <random>
+
+#include "orthodyn/core/error.h"
+#include "orthodyn/core/force_element.h"
+#include "orthodyn/solvers/forward_dynamics.h"
+#include "orthodyn/solvers/workspace.h"
+#include "testing/scenes.h"
+
+namespace orthodyn {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+struct Chain {
+  Model model;
+  std::vector<std::pair<Vec3, Vec3>> pivots;  // (parent point, child point) per joint
+};
+
+// world —s— b0 —s— b1 —s— b2, random geometry; body 1 violates the triangle inequality.
+Chain MakeChain(std::mt19937& rng) {
+  ModelBuilder builder;
+  std::vector<std::pair<Vec3, Vec3>> pivots;
+  BodyIndex parent = kWorld;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 moments = (i == 1) ? Vec3(1.0, 1.0, 3.0) : Vec3(0.5, 0.6, 0.9) * (1.0 + 0.3 * i);
+    const BodyIndex b = builder.AddBody(Body("b" + std::to_string(i), 1.0 + 0.5 * i,
+                                             testing::RandomVector(rng, 0.3),
+                                             Mat3(moments.asDiagonal())));
+    const Vec3 p_P = testing::RandomVector(rng, 0.5), p_C = testing::RandomVector(rng, 0.5);
+    builder.AddJoint(testing::Spherical("s" + std::to_string(i), parent, b, p_P, p_C));
+    pivots.emplace_back(p_P, p_C);
+    parent = b;
+  }
+  builder.SetGravity(Vec3(0.0, 0.0, -9.81));
+  builder.AddForceElement(std::make_unique<BodyWrench>("push", BodyIndex(2), Vec3(0.1, 0.2, 0.3),
+                                                       Vec3(1.0, -2.0, 0.5), Vec3(0.3, 0.1, -0.2)));
+  return {std::move(builder).Build(), pivots};
+}
+
+// Places the chain consistently: random rotations and angular velocities, positions and linear
+// velocities from the joints.
+State RandomChainState(const Chain& chain, std::mt19937& rng) {
+  State s(chain.model);
+  Vec3 a_parent = Vec3::Zero(), v_parent = Vec3::Zero(), w_parent = Vec3::Zero();
+  Mat3 R_parent = Mat3::Identity();
+  for (int i = 0; i < 3; ++i) {
+    const auto& [p_P, p_C] = chain.pivots[static_cast<size_t>(i)];
+    const Mat3 R = testing::RandomRotation(rng);
+    const Vec3 w = testing::RandomVector(rng, 2.0);
+    const Vec3 pivot = R_parent * p_P + a_parent;
+    const Vec3 pivot_velocity = v_parent + w_parent.cross(R_parent * p_P);
+    const Vec3 a = pivot - R * p_C;
+    const Vec3 v = pivot_velocity - w.cross(R * p_C);
+    s.SetBody(BodyIndex(i), R, a, w, v, VelocityFrame::kWorldAxes);
+    R_parent = R;
+    a_parent = a;
+    v_parent = v;
+    w_parent = w;
+  }
+  return s;
+}
+
+// The full 12-per-body saddle-point system [M Gᵀ; G 0][ẍ; −λ] = [f; γ], every row written out from
+// the definitions (orthonormality rows rₖᵀrₗ − δₖₗ and point coincidence), solved densely.
+struct DenseSolution {
+  Eigen::VectorXd xddot, lambda_orth, lambda_joint;
+};
+
+DenseSolution SolveDense(const Chain& chain, const State& s, const Eigen::VectorXd& f) {
+  const Model& model = chain.model;
+  const int nb = model.num_bodies();
+  const int n = 12 * nb, m_orth = 6 * nb, m_joint = 3 * nb;
+  const int m = m_orth + m_joint;
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + m);
+  for (int b = 0; b < nb; ++b) {
+    const Mat4& N = model.body(BodyIndex(b)).N();
+    for (int k = 0; k < 4; ++k)
+      for (int l = 0; l < 4; ++l)
+        K.block<3, 3>(12 * b + 3 * k, 12 * b + 3 * l) = N(k, l) * Mat3::Identity();
+  }
+  rhs.head(n) = f;
+  int row = n;
+  for (int b = 0; b < nb; ++b) {
+    const Mat34 X = s.X(BodyIndex(b)), Xd = s.Xdot(BodyIndex(b));
+    for (int k = 0; k < 3; ++k) {
+      for (int l = k; l < 3; ++l, ++row) {
+        K.block<1, 3>(row, 12 * b + 3 * k) += X.col(l).transpose();
+        K.block<1, 3>(row, 12 * b + 3 * l) += X.col(k).transpose();
+        rhs(row) = -2.0 * Xd.col(k).dot(Xd.col(l));
+      }
+    }
+  }
+  for (int j = 0; j < nb; ++j, row += 3) {
+    const auto& [p_P, p_C] = chain.pivots[static_cast<size_t>(j)];
+    for (int k = 0; k < 4; ++k) {
+      if (j > 0) K.block<3, 3>(row, 12 * (j - 1) + 3 * k) = Homogeneous(p_P)(k) * Mat3::Identity();
+      K.block<3, 3>(row, 12 * j + 3 * k) = -Homogeneous(p_C)(k) * Mat3::Identity();
+    }
+  }
+  K.bottomLeftCorner(m, n) = K.block(n, 0, m, n);
+  K.topRightCorner(n, m) = K.block(n, 0, m, n).transpose();
+  const Eigen::VectorXd sol = K.fullPivLu().solve(rhs);
+  return {sol.head(n), -sol.segment(n, m_orth), -sol.tail(m_joint)};
+}
+
+TEST(TangentKktSolver, MatchesTheDenseSaddlePointSolutionWithIndefiniteN) {
+  std::mt19937 rng(2024);
+  const Chain chain = MakeChain(rng);
+  WorkspaceOptions options;
+  options.compute_lambda = true;
+  Workspace ws(chain.model, options);
+  for (int trial = 0; trial < 10; ++trial) {
+    const State s = RandomChainState(chain, rng);
+    CalcForwardDynamics(chain.model, s, &ws);
+    const DenseSolution dense = SolveDense(chain, s, ws.f);
+    // The dense system's condition number is modest here (bodies of order 1); 1e-10 leaves room
+    // for it while catching any wrong sign or missing term, which shows at order 1.
+    EXPECT_LE((ws.xddot - dense.xddot).norm(), 1e-10 * dense.xddot.norm()) << "trial " << trial;
+    EXPECT_LE((ws.mu - dense.lambda_joint).norm(), 1e-10 * dense.lambda_joint.norm());
+    for (int b = 0; b < 3; ++b) {
+      // λ of the row rₖᵀrₗ contributes λ (rₗ, rₖ) to columns (k, l): Λ_kl = λ_kl, Λ_kk = 2 λ_kk.
+      const auto l = dense.lambda_orth.segment<6>(6 * b);
+      Mat3 Lambda;
+      Lambda << 2 * l(0), l(1), l(2), l(1), 2 * l(3), l(4), l(2), l(4), 2 * l(5);
+      const Mat3& got = ws.Lambda[static_cast<size_t>(b)];
+      EXPECT_LE((got - Lambda).norm(), 1e-10 * Lambda.norm()) << "body " << b;
+    }
+  }
+}
+
+TEST(TangentKktSolver, AnalysesOnceAndFactorsOncePerCall) {
+  std::mt19937 rng(1);
+  const Chain chain = MakeChain(rng);
+  Workspace ws(chain.model);
+  for (int i = 0; i < 5; ++i) CalcForwardDynamics(chain.model, RandomChainState(chain, rng), &ws);
+  EXPECT_EQ(ws.kkt.num_analyses(), 1);
+  EXPECT_EQ(ws.kkt.num_factorizations(), 5);
+}
+
+TEST(TangentKktSolver, RejectsABodyWithoutInertiaAboutAnAxis) {
+  const Model model =
+      testing::SingleBody(Body("needle", 1.0, Vec3::Zero(), Vec3(0.0, 1.0, 1.0).asDiagonal()));
+  EXPECT_THAT([&] { Workspace ws(model); },
+              ThrowsMessage<ModelError>(HasSubstr("body 'needle': zero principal moment")));
+}
+
+}  // namespace
+}  // namespace orthodyn
