@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+add_executable(orthodyn-bench orthodyn_bench.cc)
+target_link_libraries(orthodyn-bench PRIVATE orthodyn::orthodyn benchmark::benchmark)
+target_include_directories(orthodyn-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+orthodyn_set_warnings(orthodyn-bench)
