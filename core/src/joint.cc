@@ -38,6 +38,57 @@ void Joint::AddHessianContraction(const JointInput& in, Eigen::Ref<const Eigen::
   DoAddHessianContraction(in, mu, H);
 }
 
+void Joint::CalcPositions(const JointInput& in, Eigen::Ref<Eigen::VectorXd> q) const {
+  ORTHODYN_DEMAND(q.size() == num_positions());
+  if (num_positions() > 0) DoCalcPositions(in, q);
+}
+
+void Joint::CalcVelocityMap(const JointInput& in, Eigen::Ref<Eigen::MatrixXd> V) const {
+  ORTHODYN_DEMAND(V.rows() == num_velocities() && V.cols() == kBodyCoords * num_bodies());
+  if (num_velocities() > 0) DoCalcVelocityMap(in, V);
+}
+
+void Joint::CalcVelocityMapBias(const JointInput& in, Eigen::Ref<Eigen::VectorXd> bias) const {
+  ORTHODYN_DEMAND(bias.size() == num_velocities() && in.xdot != nullptr);
+  if (num_velocities() > 0) DoCalcVelocityMapBias(in, bias);
+}
+
+void Joint::CalcRelativePose(Eigen::Ref<const Eigen::VectorXd> q, Mat34* X_JpJc) const {
+  ORTHODYN_DEMAND(q.size() == num_positions() && X_JpJc != nullptr);
+  DoCalcRelativePose(q, X_JpJc);
+}
+
+void Joint::CalcRelativeVelocity(Eigen::Ref<const Eigen::VectorXd> q,
+                                 Eigen::Ref<const Eigen::VectorXd> v, Vec3* omega_rel,
+                                 Vec3* pdot_rel) const {
+  ORTHODYN_DEMAND(q.size() == num_positions() && v.size() == num_velocities());
+  DoCalcRelativeVelocity(q, v, omega_rel, pdot_rel);
+}
+
+namespace {
+[[noreturn]] void NoCoordinates(const Joint& joint, const char* what) {
+  throw std::logic_error(fmt::format("joint '{}' (type '{}') has no joint coordinates ({})",
+                                     joint.name(), joint.type_name(), what));
+}
+}  // namespace
+
+void Joint::DoCalcPositions(const JointInput&, Eigen::Ref<Eigen::VectorXd>) const {
+  NoCoordinates(*this, "positions");
+}
+void Joint::DoCalcVelocityMap(const JointInput&, Eigen::Ref<Eigen::MatrixXd>) const {
+  NoCoordinates(*this, "velocity map");
+}
+void Joint::DoCalcVelocityMapBias(const JointInput&, Eigen::Ref<Eigen::VectorXd>) const {
+  NoCoordinates(*this, "velocity map bias");
+}
+void Joint::DoCalcRelativePose(Eigen::Ref<const Eigen::VectorXd>, Mat34*) const {
+  NoCoordinates(*this, "relative pose");
+}
+void Joint::DoCalcRelativeVelocity(Eigen::Ref<const Eigen::VectorXd>,
+                                   Eigen::Ref<const Eigen::VectorXd>, Vec3*, Vec3*) const {
+  NoCoordinates(*this, "relative velocity");
+}
+
 void Joint::DoCalcNu(const JointInput&, Eigen::Ref<Eigen::VectorXd> nu) const { nu.setZero(); }
 
 void Joint::DoAddHessianContraction(const JointInput&, Eigen::Ref<const Eigen::VectorXd>,

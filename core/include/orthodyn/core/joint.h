@@ -35,6 +35,9 @@ struct JointSpec {
   Vec3 axis = Vec3::UnitZ();      ///< in J, unit length
   std::map<std::string, std::string> attributes;  ///< plugin parameters, as written
   std::string source;             ///< "robot.urdf: joint 'elbow'", or empty for code
+  /// Recorded for later use by limit elements, not enforced (one entry per joint velocity, or
+  /// empty): position limits, effort and velocity limits as URDF gives them.
+  std::vector<double> lower, upper, effort_limit, velocity_limit;
 };
 
 /// The extension point: a joint adds num_rows() algebraic constraints Φ(x, t) = 0 on the
@@ -73,6 +76,30 @@ class ORTHODYN_EXPORT Joint {
   void AddHessianContraction(const JointInput& in, Eigen::Ref<const Eigen::VectorXd> mu,
                              Eigen::Ref<Eigen::MatrixXd> H) const;
 
+  /// @name Joint coordinates
+  /// Joints that have them (revolute, prismatic, universal, ...) expose nq positions q and nv
+  /// velocities v, with v = V(x) ẋ. v need not be q̇: a spherical joint's v is the relative angular
+  /// velocity. Joints without coordinates (distance, point-on-line, couplings) keep nq = nv = 0.
+  /// The relative pose and velocity describe the child joint frame Jc in the parent joint frame Jp
+  /// (Jp = X_parent X_PJ, Jc = X_child X_CJ), so that a tree can be placed from (q, v).
+  ///@{
+  virtual int num_positions() const { return 0; }
+  virtual int num_velocities() const { return 0; }
+  /// q read from the bodies' configurations, size nq.
+  void CalcPositions(const JointInput& in, Eigen::Ref<Eigen::VectorXd> q) const;
+  /// V = ∂v/∂ẋ, nv × (12·nb), at in.x. Its transpose maps a joint effort τ (nv) to the generalized
+  /// forces Vᵀτ on the bodies (same power τᵀv on every admissible motion).
+  void CalcVelocityMap(const JointInput& in, Eigen::Ref<Eigen::MatrixXd> V) const;
+  /// V̇ ẋ, so that v̇ = V ẍ + V̇ ẋ; needs in.xdot.
+  void CalcVelocityMapBias(const JointInput& in, Eigen::Ref<Eigen::VectorXd> bias) const;
+  /// X_JpJc(q) = [R_rel | p_rel]: Jc in Jp.
+  void CalcRelativePose(Eigen::Ref<const Eigen::VectorXd> q, Mat34* X_JpJc) const;
+  /// The angular velocity of Jc relative to Jp and the velocity ṗ_rel of Jc's origin as seen in Jp,
+  /// both in Jp axes, for joint positions q and velocities v.
+  void CalcRelativeVelocity(Eigen::Ref<const Eigen::VectorXd> q, Eigen::Ref<const Eigen::VectorXd> v,
+                            Vec3* omega_rel, Vec3* pdot_rel) const;
+  ///@}
+
  protected:
   explicit Joint(JointSpec spec);
 
@@ -84,6 +111,16 @@ class ORTHODYN_EXPORT Joint {
   /// Hessian cannot be used by the implicit integrators.
   virtual void DoAddHessianContraction(const JointInput& in, Eigen::Ref<const Eigen::VectorXd> mu,
                                        Eigen::Ref<Eigen::MatrixXd> H) const;
+  /// Joint-coordinate hooks; the defaults throw std::logic_error naming the joint, and are only
+  /// called when num_velocities() > 0.
+  virtual void DoCalcPositions(const JointInput& in, Eigen::Ref<Eigen::VectorXd> q) const;
+  virtual void DoCalcVelocityMap(const JointInput& in, Eigen::Ref<Eigen::MatrixXd> V) const;
+  virtual void DoCalcVelocityMapBias(const JointInput& in,
+                                     Eigen::Ref<Eigen::VectorXd> bias) const;
+  virtual void DoCalcRelativePose(Eigen::Ref<const Eigen::VectorXd> q, Mat34* X_JpJc) const;
+  virtual void DoCalcRelativeVelocity(Eigen::Ref<const Eigen::VectorXd> q,
+                                      Eigen::Ref<const Eigen::VectorXd> v, Vec3* omega_rel,
+                                      Vec3* pdot_rel) const;
 
  private:
   JointSpec spec_;

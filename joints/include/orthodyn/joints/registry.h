@@ -1,0 +1,61 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "orthodyn/core/joint.h"
+#include "orthodyn/export.h"
+
+namespace orthodyn {
+
+using JointFactory = std::function<std::unique_ptr<Joint>(const JointSpec&)>;
+
+/// Maps joint type names to factories. An object, not a global: tests and programs build the
+/// registries they need. The built-in joints register exactly as user plugins do.
+///
+/// @code
+///   JointRegistry registry = JointRegistry::WithBuiltins();
+///   registry.LoadPlugin("./libacme_gear.so");
+///   std::unique_ptr<Joint> j = registry.Create(spec);   // spec.type = "acme.gear"
+/// @endcode
+class ORTHODYN_EXPORT JointRegistry {
+ public:
+  JointRegistry();
+  ~JointRegistry();
+  JointRegistry(JointRegistry&&) noexcept;
+  JointRegistry& operator=(JointRegistry&&) noexcept;
+
+  /// revolute, continuous (revolute without limits), prismatic, spherical, universal, cylindrical,
+  /// planar, weld (alias fixed), distance, point_on_line, point_in_plane.
+  static JointRegistry WithBuiltins();
+
+  /// @throws std::invalid_argument if `type` is empty or already registered, or, for a type
+  ///   registered by a plugin, has no vendor prefix ("acme.gear"), which keeps plain names free
+  ///   for built-ins.
+  void Register(std::string type, JointFactory factory);
+  bool Contains(const std::string& type) const;
+
+  /// @throws ModelError naming spec.source and spec.name for an unknown type, listing the
+  ///   registered ones; whatever the factory throws for a bad spec.
+  std::unique_ptr<Joint> Create(const JointSpec& spec) const;
+
+  /// Loads a plugin: dlopen(path, RTLD_NOW | RTLD_LOCAL), looks up the entry point
+  /// `orthodyn_register_joints`, checks its interface version, and lets it register its types.
+  /// The library is never unloaded, since joints created from it keep its code.
+  /// @throws PluginError naming the file and the problem: cannot be opened (with dlerror()), no
+  ///   entry point, another interface version, or registration failed.
+  void LoadPlugin(const std::filesystem::path& path);
+
+  /// Sorted type names.
+  std::vector<std::string> types() const;
+
+ private:
+  std::map<std::string, JointFactory> factories_;
+  bool registering_plugin_ = false;  // while a plugin's entry point runs: vendor prefix required
+};
+
+}  // namespace orthodyn
