@@ -11,6 +11,7 @@
 namespace orthodyn {
 
 struct CholmodSolver::Impl {
+  using Factorization = CholmodSolver::Factorization;
   cholmod_common common;
   cholmod_sparse* A = nullptr;
   cholmod_factor* L = nullptr;
@@ -20,10 +21,14 @@ struct CholmodSolver::Impl {
   cholmod_dense* Y = nullptr;
   cholmod_dense* E = nullptr;
 
-  Impl() {
+  explicit Impl(Factorization factorization) {
     cholmod_start(&common);
     common.print = 0;  // the library never prints; statuses become messages
     common.error_handler = nullptr;
+    if (factorization == Factorization::kQuasiDefiniteLdlt) {
+      common.supernodal = CHOLMOD_SIMPLICIAL;
+      common.final_ll = 0;
+    }
   }
   ~Impl() {
     cholmod_free_dense(&X, &common);
@@ -61,7 +66,8 @@ std::string StatusText(int status) {
 }
 }  // namespace
 
-CholmodSolver::CholmodSolver() : impl_(std::make_unique<Impl>()) {}
+CholmodSolver::CholmodSolver(Factorization factorization)
+    : impl_(std::make_unique<Impl>(factorization)) {}
 CholmodSolver::~CholmodSolver() = default;
 
 void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr,
@@ -91,6 +97,7 @@ void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr,
 }
 
 double* CholmodSolver::values() { return static_cast<double*>(impl_->A->x); }
+const double* CholmodSolver::values() const { return static_cast<const double*>(impl_->A->x); }
 
 FactorStatus CholmodSolver::Factorize() {
   cholmod_common* c = &impl_->common;
@@ -118,6 +125,20 @@ void CholmodSolver::Solve(const double* b, double* x) {
                  c);
   ORTHODYN_DEMAND(impl_->X != nullptr);
   std::memcpy(x, impl_->X->x, n * sizeof(double));
+}
+
+double CholmodSolver::rcond() { return cholmod_rcond(impl_->L, &impl_->common); }
+
+void CholmodSolver::PivotsByRow(double* d) const {
+  const cholmod_factor* L = impl_->L;
+  ORTHODYN_DEMAND(L != nullptr && !L->is_super && !L->is_ll);
+  const int* perm = static_cast<const int*>(L->Perm);
+  const int* col = static_cast<const int*>(L->p);
+  const double* x = static_cast<const double*>(L->x);
+  for (size_t k = 0; k < L->n; ++k) {
+    // In a simplicial LDLᵀ factor the first entry of each column is D's diagonal.
+    d[perm != nullptr ? perm[k] : static_cast<int>(k)] = x[col[k]];
+  }
 }
 
 std::string CholmodSolver::method() const {

@@ -7,7 +7,84 @@
 
 namespace orthodyn {
 
-std::shared_ptr<const KktStructure> MakeKktStructure(const Model& model) {
+namespace {
+
+void MakeAugmentedPattern(const Model& model, KktStructure* s) {
+  KktStructure::AugmentedPattern& p = s->augmented;
+  const int nb = model.num_bodies();
+  const int body_rows = kTangentDim * nb;
+  p.size = body_rows + s->num_rows;
+  std::vector<std::vector<int>> rows(static_cast<size_t>(p.size));
+  auto add_body_block = [&](int row_body, int col_body) {
+    if (p.FindBodyBlock(row_body, col_body) >= 0) return;
+    p.body_blocks.push_back({row_body, col_body, {}});
+    for (int c = 0; c < kTangentDim; ++c) {
+      for (int r = (row_body == col_body) ? c : 0; r < kTangentDim; ++r) {
+        rows[static_cast<size_t>(kTangentDim * col_body + c)].push_back(kTangentDim * row_body + r);
+      }
+    }
+  };
+  for (int b = 0; b < nb; ++b) add_body_block(b, b);
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joint(JointIndex(j));
+    const int off = body_rows + model.joint_row_offset(JointIndex(j));
+    for (int k1 = 0; k1 < joint.num_bodies(); ++k1) {
+      const BodyIndex b1 = joint.bodies()[static_cast<size_t>(k1)];
+      if (b1 == kWorld) continue;
+      for (int k2 = 0; k2 < joint.num_bodies(); ++k2) {
+        const BodyIndex b2 = joint.bodies()[static_cast<size_t>(k2)];
+        if (b2 == kWorld || b1.value() <= b2.value()) continue;
+        add_body_block(b1.value(), b2.value());
+      }
+      for (int c = 0; c < kTangentDim; ++c) {
+        for (int r = 0; r < joint.num_rows(); ++r) {
+          rows[static_cast<size_t>(kTangentDim * b1.value() + c)].push_back(off + r);
+        }
+      }
+    }
+  }
+  for (int r = body_rows; r < p.size; ++r) rows[static_cast<size_t>(r)].push_back(r);
+
+  p.col_ptr.assign(1, 0);
+  for (auto& column : rows) {
+    std::sort(column.begin(), column.end());
+    column.erase(std::unique(column.begin(), column.end()), column.end());
+    p.row_index.insert(p.row_index.end(), column.begin(), column.end());
+    p.col_ptr.push_back(static_cast<int>(p.row_index.size()));
+  }
+  auto slot = [&](int r, int c) {
+    const auto begin = p.row_index.begin() + p.col_ptr[static_cast<size_t>(c)];
+    const auto end = p.row_index.begin() + p.col_ptr[static_cast<size_t>(c) + 1];
+    const auto it = std::lower_bound(begin, end, r);
+    return static_cast<int>(it - p.row_index.begin());
+  };
+  for (auto& block : p.body_blocks) {
+    for (int c = 0; c < kTangentDim; ++c) {
+      const int col = kTangentDim * block.col_body + c;
+      const int first_row = (block.row_body == block.col_body) ? c : 0;
+      block.col_start.push_back(slot(kTangentDim * block.row_body + first_row, col) - first_row);
+    }
+  }
+  p.a_col_start.resize(static_cast<size_t>(model.num_joints()));
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joint(JointIndex(j));
+    const int off = body_rows + model.joint_row_offset(JointIndex(j));
+    auto& starts = p.a_col_start[static_cast<size_t>(j)];
+    starts.resize(static_cast<size_t>(joint.num_bodies()));
+    for (int k = 0; k < joint.num_bodies(); ++k) {
+      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
+      if (b == kWorld) continue;
+      for (int c = 0; c < kTangentDim; ++c) {
+        starts[static_cast<size_t>(k)].push_back(slot(off, kTangentDim * b.value() + c));
+      }
+    }
+  }
+  for (int r = body_rows; r < p.size; ++r) p.diagonal_slot.push_back(slot(r, r));
+}
+
+}  // namespace
+
+std::shared_ptr<const KktStructure> MakeKktStructure(const Model& model, ReducedSolve method) {
   auto s = std::make_shared<KktStructure>();
   const int nj = model.num_joints();
   s->num_rows = model.num_joint_rows();
@@ -78,7 +155,21 @@ std::shared_ptr<const KktStructure> MakeKktStructure(const Model& model) {
       }
     }
   }
+  s->use_augmented = method == ReducedSolve::kAugmented;
+  for (int b = 0; b < model.num_bodies(); ++b) {
+    if (!model.body(BodyIndex(b)).has_definite_tangent_inertia()) s->use_augmented = true;
+  }
+  if (s->use_augmented) MakeAugmentedPattern(model, s.get());
   return s;
+}
+
+int KktStructure::AugmentedPattern::FindBodyBlock(int row_body, int col_body) const {
+  for (size_t i = 0; i < body_blocks.size(); ++i) {
+    if (body_blocks[i].row_body == row_body && body_blocks[i].col_body == col_body) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
 }
 
 }  // namespace orthodyn

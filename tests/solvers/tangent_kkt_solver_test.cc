@@ -111,12 +111,14 @@ DenseSolution SolveDense(const Chain& chain, const State& s, const Eigen::Vector
   return {sol.head(n), -sol.segment(n, m_orth), -sol.tail(m_joint)};
 }
 
-TEST(TangentKktSolver, MatchesTheDenseSaddlePointSolutionWithIndefiniteN) {
+class TangentKktSolverBothMethods : public ::testing::TestWithParam<ReducedSolve> {};
+
+TEST_P(TangentKktSolverBothMethods, MatchesTheDenseSaddlePointSolutionWithIndefiniteN) {
   std::mt19937 rng(2024);
   const Chain chain = MakeChain(rng);
   WorkspaceOptions options;
   options.compute_lambda = true;
-  Workspace ws(chain.model, options);
+  Workspace ws(chain.model, MakeKktStructure(chain.model, GetParam()), options);
   for (int trial = 0; trial < 10; ++trial) {
     const State s = RandomChainState(chain, rng);
     CalcForwardDynamics(chain.model, s, &ws);
@@ -136,6 +138,9 @@ TEST(TangentKktSolver, MatchesTheDenseSaddlePointSolutionWithIndefiniteN) {
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(SchurAndAugmented, TangentKktSolverBothMethods,
+                         ::testing::Values(ReducedSolve::kAutomatic, ReducedSolve::kAugmented));
+
 TEST(TangentKktSolver, AnalysesOnceAndFactorsOncePerCall) {
   std::mt19937 rng(1);
   const Chain chain = MakeChain(rng);
@@ -145,11 +150,43 @@ TEST(TangentKktSolver, AnalysesOnceAndFactorsOncePerCall) {
   EXPECT_EQ(ws.kkt.num_factorizations(), 5);
 }
 
-TEST(TangentKktSolver, RejectsABodyWithoutInertiaAboutAnAxis) {
-  const Model model =
-      testing::SingleBody(Body("needle", 1.0, Vec3::Zero(), Vec3(0.0, 1.0, 1.0).asDiagonal()));
-  EXPECT_THAT([&] { Workspace ws(model); },
-              ThrowsMessage<ModelError>(HasSubstr("body 'needle': zero principal moment")));
+// A free needle has no inertia about its own axis and nothing constrains that spin: the motion is
+// undefined, and the step says so by body name instead of returning NaN.
+TEST(TangentKktSolver, NamesAFreeBodyWithoutInertiaAboutAnAxis) {
+  std::mt19937 rng(6);
+  const Mat3 R = testing::RandomRotation(rng);  // off the axes, so the zero pivot is round-off
+  const Mat3 J = R * Vec3(0.0, 1.0, 1.0).asDiagonal() * R.transpose();
+  const Model model = testing::SingleBody(Body("needle", 1.0, Vec3::Zero(), J));
+  Workspace ws(model);
+  EXPECT_THAT(ws.kkt.method(), HasSubstr("augmented"));
+  const State s(model);
+  EXPECT_THAT([&] { CalcForwardDynamics(model, s, &ws); },
+              ThrowsMessage<NumericalError>(HasSubstr(
+                  "body 'needle': the body has no inertia about an axis its joints leave free")));
+}
+
+// Two spherical joints between the same pair of bodies: their rows are linearly dependent and S
+// is singular. The report names both joints; it never returns a NaN.
+TEST(TangentKktSolver, NamesRedundantJoints) {
+  ModelBuilder builder;
+  const BodyIndex a = builder.AddBody(Body("a", 1.0, Vec3::Zero(), Mat3::Identity()));
+  const BodyIndex b = builder.AddBody(Body("b", 1.0, Vec3::Zero(), Mat3::Identity()));
+  builder.AddJoint(testing::Spherical("hinge", kWorld, a, Vec3::Zero(), Vec3::Zero()));
+  builder.AddJoint(testing::Spherical("first", a, b, Vec3(0.5, 0, 0), Vec3(-0.5, 0, 0)));
+  builder.AddJoint(testing::Spherical("second", a, b, Vec3(0.5, 0, 0), Vec3(-0.5, 0, 0)));
+  const Model model = std::move(builder).Build();
+  State s(model);
+  s.X(b).col(3) = Vec3(1.0, 0.0, 0.0);
+  Workspace ws(model);
+  try {
+    CalcForwardDynamics(model, s, &ws);
+    FAIL() << "expected a NumericalError";
+  } catch (const NumericalError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("joint 'first'"));
+    EXPECT_THAT(e.what(), HasSubstr("joint 'second'"));
+    EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("joint 'hinge'")));
+    EXPECT_THAT(e.what(), HasSubstr("redundant"));
+  }
 }
 
 }  // namespace

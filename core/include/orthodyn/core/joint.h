@@ -77,6 +77,34 @@ class ORTHODYN_EXPORT Joint {
                              Eigen::Ref<Eigen::MatrixXd> H) const;
 
   /// @name Joint coordinates
+  /// CONVENTIONS (a contract between the built-in joints, the tree placement and the independent
+  /// joint-space reference of the tests — the "convention table"):
+  /// ## orthodyn joint-coordinate conventions (shared contract — follow exactly)
+  ///
+  /// Bodies: X = [R | a] (R rotation, a = world position of the body frame origin). World angular velocity ω
+  /// with Ṙ = j(ω) R (j(w) v = w × v). A JointSpec has bodies = {parent, child} (parent may be the world,
+  /// X = [I | 0]), X_PJ = [R_PJ | p_PJ] (joint frame J on the parent, in parent coordinates) and X_CJ = [R_CJ | p_CJ]
+  /// (joint frame J on the child, in child coordinates), and `axis` (in J coordinates; normalized by the joint).
+  ///
+  /// Joint frames in the world: Jp: R_Jp = R_P R_PJ, o_Jp = R_P p_PJ + a_P. Jc: R_Jc = R_C R_CJ, o_Jc = R_C p_CJ + a_C.
+  /// Relative pose of Jc in Jp: R_rel = R_Jpᵀ R_Jc, p_rel = R_Jpᵀ (o_Jc − o_Jp).
+  /// Relative angular velocity in Jp axes: ω_rel = R_Jpᵀ (ω_C − ω_P); relative linear velocity ṗ_rel = d/dt p_rel (Jp axes).
+  /// Rot(u, θ) = exp(θ j(u)) (right-handed rotation by θ about unit u). u = the joint's unit axis.
+  ///
+  /// | type | nq, nv | R_rel | p_rel | v |
+  /// |---|---|---|---|---|
+  /// | revolute (alias continuous) | 1, 1 | Rot(u, q) | 0 | q̇ |
+  /// | prismatic | 1, 1 | I | q u | q̇ |
+  /// | universal | 2, 2 | Rot(e_x, q1) Rot(e_y, q2) (e_x, e_y: J's x and y axes; `axis` ignored) | 0 | q̇ |
+  /// | cylindrical | 2, 2 | Rot(u, q1) | q2 u | q̇ |
+  /// | planar | 3, 3 | Rot(u, q3) | q1 e1 + q2 e2 | q̇ |
+  /// | spherical | 3, 3 | exp(j(q)) (q = rotation vector, |q| < π) | 0 | ω_rel in Jc axes: R_relᵀ ω_rel |
+  /// | weld (alias fixed) | 0, 0 | I | 0 | — |
+  ///
+  /// Planar in-plane basis: n = u; let k be the index of the smallest |n_k| (first on ties); e1 = normalize(e_k − (n·e_k) n); e2 = n × e1.
+  /// A joint effort τ (size nv) is the generalized force conjugate to v (its power is τᵀ v). "Joint-space
+  /// acceleration" means v̇ (= q̈ for every type except spherical).
+  ///
   /// Joints that have them (revolute, prismatic, universal, ...) expose nq positions q and nv
   /// velocities v, with v = V(x) ẋ. v need not be q̇: a spherical joint's v is the relative angular
   /// velocity. Joints without coordinates (distance, point-on-line, couplings) keep nq = nv = 0.

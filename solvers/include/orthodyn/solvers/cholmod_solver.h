@@ -22,7 +22,14 @@ struct FactorStatus {
 /// CHOLMOD never prints; every status becomes a message. Not thread-safe: one per Workspace.
 class ORTHODYN_EXPORT CholmodSolver {
  public:
-  CholmodSolver();
+  enum class Factorization {
+    /// LLᵀ of a symmetric positive definite matrix; CHOLMOD picks supernodal or simplicial.
+    kCholesky,
+    /// Simplicial LDLᵀ, for quasi-definite matrices [A Bᵀ; B −C] (A, C positive definite), which
+    /// have an LDLᵀ factorization for every ordering.
+    kQuasiDefiniteLdlt,
+  };
+  explicit CholmodSolver(Factorization factorization = Factorization::kCholesky);
   ~CholmodSolver();
   CholmodSolver(const CholmodSolver&) = delete;
   CholmodSolver& operator=(const CholmodSolver&) = delete;
@@ -31,9 +38,18 @@ class ORTHODYN_EXPORT CholmodSolver {
   void Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index);
   /// The value array of the analysed pattern, in the order of row_index; fill it, then Factorize().
   double* values();
+  const double* values() const;
   FactorStatus Factorize();
   /// x = A⁻¹ b with the current factor. b and x have n entries and may not alias.
   void Solve(const double* b, double* x);
+
+  /// CHOLMOD's cheap estimate of the reciprocal condition number, (min/max diagonal of L)², of
+  /// the current factor; near round-off it means the matrix is numerically singular even when
+  /// every pivot came out positive.
+  double rcond();
+  /// For the LDLᵀ factorization: D's diagonal entry belonging to each row of the original matrix
+  /// (n entries written to d).
+  void PivotsByRow(double* d) const;
 
   int num_analyses() const { return num_analyses_; }
   int num_factorizations() const { return num_factorizations_; }

@@ -29,6 +29,31 @@ struct ORTHODYN_EXPORT KktStructure {
     bool diagonal() const { return row_joint == col_joint; }
   };
 
+  /// The quasi-definite reduced system K = [M₆ + w AᵀA, Aᵀ; A, −δ I] over the tangent velocities
+  /// (6 per body) and then the joint rows, for scenes in which some body's tangent inertia is
+  /// singular (a zero principal moment) so that S = A M₆⁻¹ Aᵀ does not exist (DESIGN §3,
+  /// augmented mass). Lower triangle, CSC.
+  struct AugmentedPattern {
+    int size = 0;
+    std::vector<int> col_ptr, row_index;
+    /// value index of entry (r, c) of the 6×6 block (row body, col body) is col_start[c] + r
+    struct BodyBlock {
+      int row_body, col_body;
+      std::vector<int> col_start;
+    };
+    std::vector<BodyBlock> body_blocks;
+    /// a_col_start[j][k][c] + r: entry (r, c) of joint j's block for its k-th body
+    std::vector<std::vector<std::vector<int>>> a_col_start;
+    /// value index of the (2,2) diagonal entry of each joint row
+    std::vector<int> diagonal_slot;
+    /// index into body_blocks of (row body, col body), row body ≥ col body
+    int FindBodyBlock(int row_body, int col_body) const;
+  };
+
+  /// True when some body's tangent inertia is singular: then `augmented` is filled and used.
+  bool use_augmented = false;
+  AugmentedPattern augmented;
+
   int num_rows = 0;            ///< joint rows, the size of S
   std::vector<int> col_ptr;    ///< CSC, lower triangle, rows sorted
   std::vector<int> row_index;
@@ -38,7 +63,14 @@ struct ORTHODYN_EXPORT KktStructure {
   std::vector<std::vector<std::pair<int, int>>> body_joints;
 };
 
-/// @throws nothing for a valid Model; an empty joint set gives an empty structure.
-ORTHODYN_EXPORT std::shared_ptr<const KktStructure> MakeKktStructure(const Model& model);
+/// How the reduced (tangent-space) system is solved.
+enum class ReducedSolve {
+  kAutomatic,  ///< Schur complement when every body's tangent inertia is definite, else augmented
+  kAugmented,  ///< always the augmented quasi-definite system (for tests and comparisons)
+};
+
+/// Builds the structure once per Model; an empty joint set gives an empty S.
+ORTHODYN_EXPORT std::shared_ptr<const KktStructure> MakeKktStructure(
+    const Model& model, ReducedSolve method = ReducedSolve::kAutomatic);
 
 }  // namespace orthodyn

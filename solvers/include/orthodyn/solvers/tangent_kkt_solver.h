@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "orthodyn/core/types.h"
@@ -34,8 +35,10 @@ class JointInputs;
 /// R̄ᵀR̄ = I instead, the energy of a free body drifts by about 1e-15 per step.
 class ORTHODYN_EXPORT TangentKktSolver {
  public:
-  /// @throws ModelError naming the body if a body's tangent inertia is singular (zero principal
-  ///   moment), which this elimination cannot take.
+  /// When every body's tangent inertia is positive definite, the joint rows are solved through
+  /// S = A M₆⁻¹ Aᵀ (Cholesky). When some body has a zero principal moment, M₆ is singular and the
+  /// reduced system is solved instead as [M₆ + w AᵀA, Aᵀ; A, −δI] with CHOLMOD's LDLᵀ and two steps
+  /// of iterative refinement against δ = 0 (DESIGN §3, augmented mass); method() says which.
   TangentKktSolver(const Model& model, std::shared_ptr<const KktStructure> structure);
 
   /// Evaluates the joint Jacobians at x (`inputs` bound to x) and factors S.
@@ -55,6 +58,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// out = G_joint v at the factored configuration (one entry per joint row).
   void MultiplyJointJacobian(const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out) const;
 
+  /// How the reduced system is solved, for reports.
+  std::string method() const;
   int num_analyses() const { return cholmod_.num_analyses(); }
   int num_factorizations() const { return cholmod_.num_factorizations(); }
   const KktStructure& structure() const { return *structure_; }
@@ -65,7 +70,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   CholmodSolver cholmod_;
   std::vector<Mat3> R_;               // R̄ per body
   std::vector<Mat3> Q_;               // R̄⁻ᵀ per body
-  std::vector<Eigen::LLT<Mat6>> M6_llt_;  // per body: Tᵀ M T at R̄
+  std::vector<Mat6> M6_;              // per body: Tᵀ M T at R̄
+  std::vector<Eigen::LLT<Mat6>> M6_llt_;  // per body, Schur path only
   std::vector<Eigen::MatrixXd> G_;    // per joint: m × 12 nb
   std::vector<Eigen::MatrixXd> A_;    // per joint: m × 6 nb, G T
   std::vector<Eigen::MatrixXd> Y_;    // per joint: 6 nb × m, M₆⁻¹ Aᵀ per body block
@@ -74,6 +80,18 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::vector<Vec6> nu_;              // per body: tangent velocity
   mutable std::vector<Mat34> residual_;  // per body: M u − r − Gᵀμ, for RecoverLambda
   Eigen::VectorXd sigma_, mu_rhs_;    // joint rows
+  // augmented path: (6 nb + joint rows)
+  Eigen::VectorXd z_, z_rhs_, z_residual_, z_correction_;
+  double augmentation_ = 0.0;         // w
+  double regularization_ = 0.0;       // δ
+
+  void CheckPivots(FactorStatus* status);
+  [[noreturn]] void ThrowSingular(const FactorStatus& status, double t) const;
+  void FillSchur();
+  void FillAugmented();
+  void SolveSchur(Eigen::VectorXd* mu);
+  void SolveAugmented(Eigen::VectorXd* mu);
+  void MultiplyAugmented(const Eigen::VectorXd& z, Eigen::VectorXd* y);
 };
 
 }  // namespace orthodyn
