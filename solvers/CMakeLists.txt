@@ -4,6 +4,7 @@ target_sources(orthodyn PRIVATE
   src/cholmod_solver.cc
   src/forward_dynamics.cc
   src/joint_inputs.cc
+  src/joint_reactions.cc
   src/kkt_structure.cc
   src/rattle.cc
   src/tangent_kkt_solver.cc

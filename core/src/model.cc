@@ -101,6 +101,7 @@ void ModelBuilder::SetGravity(const Vec3& g) {
 
 Model ModelBuilder::Build() && {
   if (model_->bodies_.empty()) throw ModelError("ModelBuilder::Build(): the model has no bodies");
+  for (const auto& element : model_->forces_) element->CheckModel(*model_);
   Model built = std::move(*model_);
   model_.reset(new Model());
   return built;

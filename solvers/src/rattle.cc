@@ -32,6 +32,9 @@ double OrthonormalityVelocityResidual(const State& state) {
 Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions workspace_options)
     : model_(&model), options_(options), ws_(model, workspace_options) {
   stats_.symbolic_analyses = ws_.kkt.num_analyses();
+  for (const auto& element : model.force_elements()) {
+    velocity_dependent_forces_ = velocity_dependent_forces_ || element->depends_on_velocity();
+  }
 }
 
 void Rattle::FactorAt(const State& state) {
@@ -53,7 +56,7 @@ std::string Rattle::ElementWithLargestResidual() const {
   return fmt::format("body '{}' (orthonormality of R)", model.body(BodyIndex(b)).name());
 }
 
-void Rattle::Step(State* state, double h) {
+void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   const Model& model = *model_;
   Workspace& ws = ws_;
   if (!started_) {
@@ -64,6 +67,10 @@ void Rattle::Step(State* state, double h) {
       stats_.initial_energy = E.value_or(0.0);
     }
     started_ = true;
+  }
+  if (extra_force != nullptr && extra_force->size() != model.num_coordinates()) {
+    throw std::invalid_argument(fmt::format("Rattle::Step(): extra force has {} entries, expected {}",
+                                            extra_force->size(), model.num_coordinates()));
   }
   if (!(h > 0.0) || !std::isfinite(h)) {
     throw std::invalid_argument(fmt::format("Rattle::Step(): step size must be positive, got {}", h));
@@ -76,6 +83,7 @@ void Rattle::Step(State* state, double h) {
   // with right-hand side (M ẋ + h/2 f, h/2 γ); Newton corrections (0, −Φ/h) keep its first block.
   ws.inputs.Bind(state->x, &state->xdot, t);
   CalcGeneralizedForces(model, *state, ws.f);
+  if (extra_force != nullptr) ws.f += *extra_force;
   MultiplyMassMatrix(model, state->xdot, ws.rhs);
   ws.rhs.noalias() += (0.5 * h) * ws.f;
   CalcGamma(model, *state, &ws);
@@ -120,13 +128,21 @@ void Rattle::Step(State* state, double h) {
   }
   stats_.newton_iterations += iterations;
 
-  // Second half kick at x_{n+1}, projected onto the velocity constraints.
+  // Second half kick at x_{n+1}, projected onto the velocity constraints. Velocity-dependent
+  // forces (dampers) are evaluated at 2 u − ẋ_n = ẋ_{n+1} + O(h²), which keeps the step second
+  // order without making the kick implicit.
   state->x.swap(ws.x_trial);
   state->t = t + h;
-  state->xdot = ws.u;
+  if (velocity_dependent_forces_) {
+    ws.du = state->xdot;  // ẋ_n
+    state->xdot = 2.0 * ws.u - ws.du;
+  } else {
+    state->xdot = ws.u;
+  }
   FactorAt(*state);
   ws.inputs.Bind(state->x, &state->xdot, state->t);
   CalcGeneralizedForces(model, *state, ws.f);
+  if (extra_force != nullptr) ws.f += *extra_force;
   MultiplyMassMatrix(model, ws.u, ws.rhs);
   ws.rhs.noalias() += (0.5 * h) * ws.f;
   ws.s_orth.setZero();

@@ -26,6 +26,12 @@ class ORTHODYN_EXPORT ForceElement {
                                    Eigen::Ref<Eigen::VectorXd> f) const = 0;
   /// True when the force is −∂V/∂x for the potential below, so that energy is conserved.
   virtual bool is_conservative() const { return false; }
+  /// True when the force depends on ẋ (dampers); integrators then evaluate it at a velocity
+  /// estimate of the right order.
+  virtual bool depends_on_velocity() const { return false; }
+  /// Called by ModelBuilder::Build(): checks indices and sizes against the finished model.
+  /// @throws ModelError naming the element.
+  virtual void CheckModel(const Model&) const {}
   /// V(x), meaningful when is_conservative().
   virtual double PotentialEnergy(const Model&, const State&) const { return 0.0; }
 

@@ -113,6 +113,10 @@ class ORTHODYN_EXPORT Joint {
   ///@{
   virtual int num_positions() const { return 0; }
   virtual int num_velocities() const { return 0; }
+  /// True when the joint places its child from its parent through CalcRelativePose and
+  /// CalcRelativeVelocity, so that it can be a joint of the tree (the weld has no coordinates but
+  /// does). Other joints close loops or couple coordinates.
+  virtual bool defines_relative_pose() const { return num_velocities() > 0; }
   /// q read from the bodies' configurations, size nq.
   void CalcPositions(const JointInput& in, Eigen::Ref<Eigen::VectorXd> q) const;
   /// V = ∂v/∂ẋ, nv × (12·nb), at in.x. Its transpose maps a joint effort τ (nv) to the generalized

@@ -36,11 +36,13 @@ class ORTHODYN_EXPORT Rattle {
   explicit Rattle(const Model& model, RattleOptions options = {},
                   WorkspaceOptions workspace_options = {});
 
-  /// Advances `state` by h.
+  /// Advances `state` by h. `extra_force` (12 per body, generalized, e.g. joint efforts from
+  /// JointSpace::AddEffort) is held constant over the step.
+  ///
   /// @throws StateError on the first step if the state does not fit the model.
   /// @throws NumericalError with the time, the iteration count, the residual and the element
   ///   with the largest residual if Newton does not converge, or if a factorization fails.
-  void Step(State* state, double h);
+  void Step(State* state, double h, const Eigen::VectorXd* extra_force = nullptr);
 
   const IntegratorStats& stats() const { return stats_; }
   Workspace& workspace() { return ws_; }
@@ -54,6 +56,7 @@ class ORTHODYN_EXPORT Rattle {
   Workspace ws_;
   IntegratorStats stats_;
   bool started_ = false;
+  bool velocity_dependent_forces_ = false;
 };
 
 }  // namespace orthodyn

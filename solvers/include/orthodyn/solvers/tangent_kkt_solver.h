@@ -58,6 +58,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// out = G_joint v at the factored configuration (one entry per joint row).
   void MultiplyJointJacobian(const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out) const;
 
+  /// G of joint j (rows × 12 per joint body) at the factored configuration.
+  const Eigen::MatrixXd& joint_jacobian(int j) const { return G_[static_cast<size_t>(j)]; }
   /// How the reduced system is solved, for reports.
   std::string method() const;
   int num_analyses() const { return cholmod_.num_analyses(); }

@@ -1,0 +1,67 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+#include "orthodyn/core/force_element.h"
+#include "orthodyn/core/types.h"
+#include "orthodyn/export.h"
+
+namespace orthodyn {
+
+/// A constant effort τ on a joint's velocities (torque for a revolute, force for a prismatic):
+/// f += Vᵀ τ, with V the joint's velocity map, so that its power is τᵀ v.
+class ORTHODYN_EXPORT JointEffort final : public ForceElement {
+ public:
+  JointEffort(std::string name, JointIndex joint, Eigen::VectorXd tau);
+  void AddGeneralizedForce(const Model& model, const State& state,
+                           Eigen::Ref<Eigen::VectorXd> f) const override;
+  void CheckModel(const Model& model) const override;
+
+ private:
+  JointIndex joint_;
+  Eigen::VectorXd tau_;
+};
+
+/// A spring-damper on a joint's coordinates: τ = −k (q − q₀) − d v, coordinate by coordinate
+/// (q₀ has one entry per position; used for joints whose positions and velocities correspond one
+/// to one: nq = nv). URDF's <dynamics damping> is this element with k = 0.
+class ORTHODYN_EXPORT JointSpringDamper final : public ForceElement {
+ public:
+  JointSpringDamper(std::string name, JointIndex joint, double stiffness, double damping,
+                    Eigen::VectorXd rest_position);
+  void AddGeneralizedForce(const Model& model, const State& state,
+                           Eigen::Ref<Eigen::VectorXd> f) const override;
+  void CheckModel(const Model& model) const override;
+  bool is_conservative() const override { return damping_ == 0.0; }
+  bool depends_on_velocity() const override { return damping_ != 0.0; }
+  /// ½ k |q − q₀|².
+  double PotentialEnergy(const Model& model, const State& state) const override;
+
+ private:
+  JointIndex joint_;
+  double stiffness_, damping_;
+  Eigen::VectorXd rest_;
+};
+
+/// A linear spring-damper between two body points (either body may be the world): the force
+/// along the line is k (L − L₀) + d L̇, pulling the points together when stretched.
+class ORTHODYN_EXPORT PointSpringDamper final : public ForceElement {
+ public:
+  PointSpringDamper(std::string name, BodyIndex body_a, const Vec3& point_a, BodyIndex body_b,
+                    const Vec3& point_b, double stiffness, double damping, double rest_length);
+  void AddGeneralizedForce(const Model& model, const State& state,
+                           Eigen::Ref<Eigen::VectorXd> f) const override;
+  void CheckModel(const Model& model) const override;
+  bool is_conservative() const override { return damping_ == 0.0; }
+  bool depends_on_velocity() const override { return damping_ != 0.0; }
+  /// ½ k (L − L₀)².
+  double PotentialEnergy(const Model& model, const State& state) const override;
+
+ private:
+  BodyIndex body_a_, body_b_;
+  Vec3 point_a_, point_b_;
+  double stiffness_, damping_, rest_length_;
+};
+
+}  // namespace orthodyn

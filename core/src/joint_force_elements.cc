@@ -1,0 +1,181 @@
+#include "orthodyn/core/joint_force_elements.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "bound_joint_input.h"
+#include "orthodyn/core/math.h"
+#include "orthodyn/core/error.h"
+#include "orthodyn/core/model.h"
+#include "orthodyn/core/state.h"
+
+namespace orthodyn {
+namespace {
+
+void CheckJoint(const Model& model, JointIndex joint, const std::string& element, int expected_nv,
+                const char* what) {
+  if (!joint.is_valid() || joint.value() >= model.num_joints()) {
+    throw ModelError(fmt::format("force element '{}': unknown joint index {}", element,
+                                 joint.value()));
+  }
+  const Joint& j = model.joint(joint);
+  if (j.num_velocities() == 0) {
+    throw ModelError(fmt::format("force element '{}': joint '{}' (type '{}') has no joint "
+                                 "coordinates to act on",
+                                 element, j.name(), j.type_name()));
+  }
+  if (expected_nv >= 0 && expected_nv != j.num_velocities()) {
+    throw ModelError(fmt::format("force element '{}': {} has {} entries, joint '{}' has {} "
+                                 "velocities",
+                                 element, what, expected_nv, j.name(), j.num_velocities()));
+  }
+}
+
+void CheckBody(const Model& model, BodyIndex b, const std::string& element) {
+  if (b != kWorld && (!b.is_valid() || b.value() >= model.num_bodies())) {
+    throw ModelError(fmt::format("force element '{}': unknown body index {}", element, b.value()));
+  }
+}
+
+void RequireFinite(bool ok, const std::string& element) {
+  if (!ok) throw ModelError(fmt::format("force element '{}': a parameter is not finite", element));
+}
+
+Vec3 WorldPoint(const State& state, BodyIndex b, const Vec3& p) {
+  return b == kWorld ? p : Vec3(state.R(b) * p + state.a(b));
+}
+
+Vec3 WorldPointVelocity(const State& state, BodyIndex b, const Vec3& p) {
+  return b == kWorld ? Vec3::Zero() : Vec3(state.Xdot(b) * Homogeneous(p));
+}
+
+}  // namespace
+
+JointEffort::JointEffort(std::string name, JointIndex joint, Eigen::VectorXd tau)
+    : ForceElement(std::move(name)), joint_(joint), tau_(std::move(tau)) {
+  RequireFinite(tau_.allFinite(), this->name());
+}
+
+void JointEffort::CheckModel(const Model& model) const {
+  CheckJoint(model, joint_, name(), static_cast<int>(tau_.size()), "the effort");
+}
+
+void JointEffort::AddGeneralizedForce(const Model& model, const State& state,
+                                      Eigen::Ref<Eigen::VectorXd> f) const {
+  const Joint& joint = model.joint(joint_);
+  const internal::BoundInput bound(joint, state);
+  internal::VelocityMap V(joint.num_velocities(), kBodyCoords * joint.num_bodies());
+  joint.CalcVelocityMap(bound.in, V);
+  internal::ScatterEffort(joint, V, tau_, f);
+}
+
+JointSpringDamper::JointSpringDamper(std::string name, JointIndex joint, double stiffness,
+                                     double damping, Eigen::VectorXd rest_position)
+    : ForceElement(std::move(name)),
+      joint_(joint),
+      stiffness_(stiffness),
+      damping_(damping),
+      rest_(std::move(rest_position)) {
+  RequireFinite(std::isfinite(stiffness) && std::isfinite(damping) && rest_.allFinite(),
+                this->name());
+  if (stiffness < 0.0 || damping < 0.0) {
+    throw ModelError(fmt::format("force element '{}': stiffness and damping must be >= 0, got {} "
+                                 "and {}",
+                                 this->name(), stiffness, damping));
+  }
+}
+
+void JointSpringDamper::CheckModel(const Model& model) const {
+  CheckJoint(model, joint_, name(), -1, "");
+  const Joint& joint = model.joint(joint_);
+  if (joint.num_positions() != joint.num_velocities() || rest_.size() != joint.num_positions()) {
+    throw ModelError(fmt::format("force element '{}': joint '{}' has {} positions and {} "
+                                 "velocities; the rest position has {} entries",
+                                 name(), joint.name(), joint.num_positions(),
+                                 joint.num_velocities(), rest_.size()));
+  }
+}
+
+void JointSpringDamper::AddGeneralizedForce(const Model& model, const State& state,
+                                            Eigen::Ref<Eigen::VectorXd> f) const {
+  const Joint& joint = model.joint(joint_);
+  const internal::BoundInput bound(joint, state);
+  internal::VelocityMap V(joint.num_velocities(), kBodyCoords * joint.num_bodies());
+  joint.CalcVelocityMap(bound.in, V);
+  internal::JointVector tau = internal::JointVector::Zero(joint.num_velocities());
+  if (stiffness_ != 0.0) {
+    internal::JointVector q(joint.num_positions());
+    joint.CalcPositions(bound.in, q);
+    tau.noalias() -= stiffness_ * (q - rest_);
+  }
+  if (damping_ != 0.0) tau.noalias() -= damping_ * (V * internal::GatherBodies(joint, state.xdot));
+  internal::ScatterEffort(joint, V, tau, f);
+}
+
+double JointSpringDamper::PotentialEnergy(const Model& model, const State& state) const {
+  if (stiffness_ == 0.0) return 0.0;
+  const Joint& joint = model.joint(joint_);
+  const internal::BoundInput bound(joint, state);
+  internal::JointVector q(joint.num_positions());
+  joint.CalcPositions(bound.in, q);
+  return 0.5 * stiffness_ * (q - rest_).squaredNorm();
+}
+
+PointSpringDamper::PointSpringDamper(std::string name, BodyIndex body_a, const Vec3& point_a,
+                                     BodyIndex body_b, const Vec3& point_b, double stiffness,
+                                     double damping, double rest_length)
+    : ForceElement(std::move(name)),
+      body_a_(body_a),
+      body_b_(body_b),
+      point_a_(point_a),
+      point_b_(point_b),
+      stiffness_(stiffness),
+      damping_(damping),
+      rest_length_(rest_length) {
+  RequireFinite(point_a.allFinite() && point_b.allFinite() && std::isfinite(stiffness) &&
+                    std::isfinite(damping) && std::isfinite(rest_length),
+                this->name());
+  if (stiffness < 0.0 || damping < 0.0 || rest_length < 0.0) {
+    throw ModelError(fmt::format("force element '{}': stiffness, damping and rest length must be "
+                                 ">= 0, got {}, {} and {}",
+                                 this->name(), stiffness, damping, rest_length));
+  }
+  if (body_a == body_b) {
+    throw ModelError(fmt::format("force element '{}': both ends on the same body", this->name()));
+  }
+}
+
+void PointSpringDamper::CheckModel(const Model& model) const {
+  CheckBody(model, body_a_, name());
+  CheckBody(model, body_b_, name());
+}
+
+void PointSpringDamper::AddGeneralizedForce(const Model&, const State& state,
+                                            Eigen::Ref<Eigen::VectorXd> f) const {
+  const Vec3 d = WorldPoint(state, body_b_, point_b_) - WorldPoint(state, body_a_, point_a_);
+  const double L = d.norm();
+  // At zero length the direction is undefined; a spring at rest length 0 exerts k d there.
+  const Vec3 n = L > 0.0 ? Vec3(d / L) : Vec3::Zero();
+  const Vec3 ddot =
+      WorldPointVelocity(state, body_b_, point_b_) - WorldPointVelocity(state, body_a_, point_a_);
+  const double tension =
+      stiffness_ * (L - rest_length_) + damping_ * n.dot(ddot);  // > 0 pulls the ends together
+  const Vec3 force_on_b = L > 0.0 ? Vec3(-tension * n) : Vec3(-stiffness_ * d);
+  if (body_a_ != kWorld) {
+    Eigen::Map<Mat34>(f.data() + kBodyCoords * body_a_.value()).noalias() -=
+        force_on_b * Homogeneous(point_a_).transpose();
+  }
+  if (body_b_ != kWorld) {
+    Eigen::Map<Mat34>(f.data() + kBodyCoords * body_b_.value()).noalias() +=
+        force_on_b * Homogeneous(point_b_).transpose();
+  }
+}
+
+double PointSpringDamper::PotentialEnergy(const Model&, const State& state) const {
+  const double L =
+      (WorldPoint(state, body_b_, point_b_) - WorldPoint(state, body_a_, point_a_)).norm();
+  return 0.5 * stiffness_ * (L - rest_length_) * (L - rest_length_);
+}
+
+}  // namespace orthodyn

@@ -1,0 +1,6 @@
+orthodyn_add_test(articulated_test SOURCES
+  random_chain_test.cc
+  four_bar_test.cc
+  pendulum_test.cc
+  joint_reactions_test.cc
+  ${PROJECT_SOURCE_DIR}/tests/testing/joint_space_reference.cc)
