@@ -3,4 +3,5 @@ orthodyn_add_test(articulated_test SOURCES
   four_bar_test.cc
   pendulum_test.cc
   joint_reactions_test.cc
+  joint_force_elements_test.cc
   ${PROJECT_SOURCE_DIR}/tests/testing/joint_space_reference.cc)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "orthodyn/core/joint_force_elements.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/joints/registry.h"
 #include "testing/joint_space_reference.h"
@@ -38,7 +39,8 @@ inline JointSpec ChainJointSpec(const ChainLink& link, int index, BodyIndex pare
   return spec;
 }
 
-/// Link i hangs from link i − 1 (link 0 from the world).
+/// Link i hangs from link i − 1 (link 0 from the world). A link's damping becomes a
+/// JointSpringDamper with zero stiffness.
 inline Model BuildChainModel(const std::vector<ChainLink>& links, const Vec3& gravity) {
   const JointRegistry registry = JointRegistry::WithBuiltins();
   ModelBuilder builder;
@@ -47,7 +49,13 @@ inline Model BuildChainModel(const std::vector<ChainLink>& links, const Vec3& gr
     const ChainLink& link = links[i];
     const BodyIndex body = builder.AddBody(
         Body("link" + std::to_string(i), link.mass, link.com, link.inertia_G));
-    builder.AddJoint(registry.Create(ChainJointSpec(link, static_cast<int>(i), parent, body)));
+    auto joint = registry.Create(ChainJointSpec(link, static_cast<int>(i), parent, body));
+    const int nq = joint->num_positions();
+    const JointIndex j = builder.AddJoint(std::move(joint));
+    if (link.damping > 0.0) {
+      builder.AddForceElement(std::make_unique<JointSpringDamper>(
+          "damper" + std::to_string(i), j, 0.0, link.damping, Eigen::VectorXd::Zero(nq)));
+    }
     parent = body;
   }
   builder.SetGravity(gravity);
