@@ -61,10 +61,11 @@ void Body::Validate(const Mat3& J) {
   const double scale = std::max(J.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
   const double asymmetry = (J - J.transpose()).cwiseAbs().maxCoeff();
   if (asymmetry > 1e-12 * scale) {
-    throw ModelError(fmt::format(
-        "Body(): body '{}': inertia is not symmetric (|J - Jᵀ| = {:.3g}; got rows [{}], [{}], [{}])",
-        name_, asymmetry, fmt::streamed(J.row(0)), fmt::streamed(J.row(1)),
-        fmt::streamed(J.row(2))));
+    throw ModelError(
+        fmt::format("Body(): body '{}': inertia is not symmetric (|J - Jᵀ| = {:.3g}; got rows "
+                    "[{}], [{}], [{}])",
+                    name_, asymmetry, fmt::streamed(J.row(0)), fmt::streamed(J.row(1)),
+                    fmt::streamed(J.row(2))));
   }
   Eigen::SelfAdjointEigenSolver<Mat3> eig(J, Eigen::EigenvaluesOnly);
   principal_moments_ = eig.eigenvalues();  // ascending
@@ -89,7 +90,8 @@ void Body::Validate(const Mat3& J) {
   if (p(2) > p(0) + p(1) + zero_tol) {
     warnings_.push_back(fmt::format(
         "body '{}': inertia violates the triangle inequality (principal moments {:.6g}, {:.6g}, "
-        "{:.6g} kg m²: {:.6g} > {:.6g} + {:.6g}): N is indefinite, no physical body has this inertia",
+        "{:.6g} kg m²: {:.6g} > {:.6g} + {:.6g}): N is indefinite, no physical body has this "
+        "inertia",
         name_, p(0), p(1), p(2), p(2), p(0), p(1)));
   }
 }

@@ -33,9 +33,10 @@ BodyWrench::BodyWrench(std::string name, BodyIndex body, const Vec3& point, cons
                        const Vec3& torque)
     : ForceElement(std::move(name)), body_(body), point_(point), force_(force), torque_(torque) {
   if (!point.allFinite() || !force.allFinite() || !torque.allFinite()) {
-    throw ModelError(fmt::format("BodyWrench(): force element '{}': point, force or torque is not "
-                                 "finite",
-                                 this->name()));
+    throw ModelError(
+        fmt::format("BodyWrench(): force element '{}': point, force or torque is not "
+                    "finite",
+                    this->name()));
   }
 }
 

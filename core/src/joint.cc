@@ -93,8 +93,8 @@ void Joint::DoCalcNu(const JointInput&, Eigen::Ref<Eigen::VectorXd> nu) const { 
 
 void Joint::DoAddHessianContraction(const JointInput&, Eigen::Ref<const Eigen::VectorXd>,
                                     Eigen::Ref<Eigen::MatrixXd>) const {
-  throw std::logic_error(fmt::format("joint '{}' (type '{}') does not provide its Hessian", name(),
-                                     type_name()));
+  throw std::logic_error(
+      fmt::format("joint '{}' (type '{}') does not provide its Hessian", name(), type_name()));
 }
 
 }  // namespace orthodyn

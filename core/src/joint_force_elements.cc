@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "bound_joint_input.h"
-#include "orthodyn/core/math.h"
 #include "orthodyn/core/error.h"
+#include "orthodyn/core/math.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
 
@@ -16,19 +16,21 @@ namespace {
 void CheckJoint(const Model& model, JointIndex joint, const std::string& element, int expected_nv,
                 const char* what) {
   if (!joint.is_valid() || joint.value() >= model.num_joints()) {
-    throw ModelError(fmt::format("force element '{}': unknown joint index {}", element,
-                                 joint.value()));
+    throw ModelError(
+        fmt::format("force element '{}': unknown joint index {}", element, joint.value()));
   }
   const Joint& j = model.joint(joint);
   if (j.num_velocities() == 0) {
-    throw ModelError(fmt::format("force element '{}': joint '{}' (type '{}') has no joint "
-                                 "coordinates to act on",
-                                 element, j.name(), j.type_name()));
+    throw ModelError(
+        fmt::format("force element '{}': joint '{}' (type '{}') has no joint "
+                    "coordinates to act on",
+                    element, j.name(), j.type_name()));
   }
   if (expected_nv >= 0 && expected_nv != j.num_velocities()) {
-    throw ModelError(fmt::format("force element '{}': {} has {} entries, joint '{}' has {} "
-                                 "velocities",
-                                 element, what, expected_nv, j.name(), j.num_velocities()));
+    throw ModelError(
+        fmt::format("force element '{}': {} has {} entries, joint '{}' has {} "
+                    "velocities",
+                    element, what, expected_nv, j.name(), j.num_velocities()));
   }
 }
 
@@ -80,9 +82,10 @@ JointSpringDamper::JointSpringDamper(std::string name, JointIndex joint, double 
   RequireFinite(std::isfinite(stiffness) && std::isfinite(damping) && rest_.allFinite(),
                 this->name());
   if (stiffness < 0.0 || damping < 0.0) {
-    throw ModelError(fmt::format("force element '{}': stiffness and damping must be >= 0, got {} "
-                                 "and {}",
-                                 this->name(), stiffness, damping));
+    throw ModelError(
+        fmt::format("force element '{}': stiffness and damping must be >= 0, got {} "
+                    "and {}",
+                    this->name(), stiffness, damping));
   }
 }
 
@@ -90,10 +93,10 @@ void JointSpringDamper::CheckModel(const Model& model) const {
   CheckJoint(model, joint_, name(), -1, "");
   const Joint& joint = model.joint(joint_);
   if (joint.num_positions() != joint.num_velocities() || rest_.size() != joint.num_positions()) {
-    throw ModelError(fmt::format("force element '{}': joint '{}' has {} positions and {} "
-                                 "velocities; the rest position has {} entries",
-                                 name(), joint.name(), joint.num_positions(),
-                                 joint.num_velocities(), rest_.size()));
+    throw ModelError(fmt::format(
+        "force element '{}': joint '{}' has {} positions and {} "
+        "velocities; the rest position has {} entries",
+        name(), joint.name(), joint.num_positions(), joint.num_velocities(), rest_.size()));
   }
 }
 
@@ -137,9 +140,10 @@ PointSpringDamper::PointSpringDamper(std::string name, BodyIndex body_a, const V
                     std::isfinite(damping) && std::isfinite(rest_length),
                 this->name());
   if (stiffness < 0.0 || damping < 0.0 || rest_length < 0.0) {
-    throw ModelError(fmt::format("force element '{}': stiffness, damping and rest length must be "
-                                 ">= 0, got {}, {} and {}",
-                                 this->name(), stiffness, damping, rest_length));
+    throw ModelError(
+        fmt::format("force element '{}': stiffness, damping and rest length must be "
+                    ">= 0, got {}, {} and {}",
+                    this->name(), stiffness, damping, rest_length));
   }
   if (body_a == body_b) {
     throw ModelError(fmt::format("force element '{}': both ends on the same body", this->name()));

@@ -74,9 +74,10 @@ JointSpace::JointSpace(const Model& model) : model_(&model) {
 void JointSpace::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, State* state) const {
   const Model& model = *model_;
   if (q.size() != nq_ || v.size() != nv_) {
-    throw StateError(fmt::format("JointSpace::SetState(): expected q of size {} and v of size {}, "
-                                 "got {} and {}",
-                                 nq_, nv_, q.size(), v.size()));
+    throw StateError(
+        fmt::format("JointSpace::SetState(): expected q of size {} and v of size {}, "
+                    "got {} and {}",
+                    nq_, nv_, q.size(), v.size()));
   }
   if (!q.allFinite() || !v.allFinite()) {
     throw StateError("JointSpace::SetState(): q or v is not finite");
@@ -147,7 +148,8 @@ void JointSpace::GetVelocityDerivatives(const State& state, const Eigen::VectorX
     joint.CalcVelocityMap(bound.in, V);
     JointVector bias(joint.num_velocities());
     joint.CalcVelocityMapBias(bound.in, bias);
-    vdot->segment(velocity_offset(j), joint.num_velocities()) = V * GatherBodies(joint, xddot) + bias;
+    vdot->segment(velocity_offset(j), joint.num_velocities()) =
+        V * GatherBodies(joint, xddot) + bias;
   }
 }
 

@@ -44,9 +44,8 @@ int ModelBuilder::num_bodies() const { return model_->num_bodies(); }
 
 BodyIndex ModelBuilder::AddBody(Body body) {
   if (model_->FindBody(body.name())) {
-    throw ModelError(
-        fmt::format("ModelBuilder::AddBody(): body '{}': a body of that name exists already",
-                    body.name()));
+    throw ModelError(fmt::format(
+        "ModelBuilder::AddBody(): body '{}': a body of that name exists already", body.name()));
   }
   for (const std::string& w : body.warnings()) model_->warnings_.push_back(w);
   model_->bodies_.push_back(std::move(body));
@@ -58,15 +57,16 @@ JointIndex ModelBuilder::AddJoint(std::unique_ptr<Joint> joint) {
   const std::string where =
       joint->spec().source.empty() ? "ModelBuilder::AddJoint()" : joint->spec().source;
   if (model_->FindJoint(joint->name())) {
-    throw ModelError(fmt::format("{}: joint '{}': a joint of that name exists already", where,
-                                 joint->name()));
+    throw ModelError(
+        fmt::format("{}: joint '{}': a joint of that name exists already", where, joint->name()));
   }
   const std::vector<BodyIndex>& bodies = joint->bodies();
   for (size_t k = 0; k < bodies.size(); ++k) {
     const BodyIndex b = bodies[k];
     if (b != kWorld && (!b.is_valid() || b.value() >= model_->num_bodies())) {
-      throw ModelError(fmt::format("{}: joint '{}': unknown body index {} (the model has {} bodies)",
-                                   where, joint->name(), b.value(), model_->num_bodies()));
+      throw ModelError(
+          fmt::format("{}: joint '{}': unknown body index {} (the model has {} bodies)", where,
+                      joint->name(), b.value(), model_->num_bodies()));
     }
     for (size_t l = 0; l < k; ++l) {
       if (bodies[l] == b) {

@@ -32,9 +32,10 @@ void CheckRotation(const Mat3& R, const std::string& label, const char* where) {
   }
   const double det = R.determinant();
   if (!(det > 0.0)) {
-    throw StateError(fmt::format(
-        "{}: {}: R is a reflection, not a rotation (det R = {:.6g}; a proper rotation has det R = +1)",
-        where, label, det));
+    throw StateError(
+        fmt::format("{}: {}: R is a reflection, not a rotation (det R = {:.6g}; a proper rotation "
+                    "has det R = +1)",
+                    where, label, det));
   }
 }
 

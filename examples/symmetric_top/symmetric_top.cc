@@ -22,9 +22,9 @@ namespace {
 using orthodyn::Mat3;
 using orthodyn::Vec3;
 
-constexpr double kB = 2.0;    // equatorial moment
-constexpr double kC = 3.5;    // axial moment
-constexpr double kEnd = 10.0; // s
+constexpr double kB = 2.0;           // equatorial moment
+constexpr double kC = 3.5;           // axial moment
+constexpr double kEnd = 10.0;        // s
 const Vec3 kOmega0(0.3, -1.1, 2.0);  // body frame
 
 // R(t) = exp[t (j(ω0) + k j(z0))] exp[−t k j(z0)], k = (C/B − 1) ⟨z0, ω0⟩, R(0) = I.

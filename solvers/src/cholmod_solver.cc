@@ -81,8 +81,7 @@ void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr,
   impl_->A = cholmod_allocate_sparse(static_cast<size_t>(n), static_cast<size_t>(n), nnz,
                                      /*sorted=*/1, /*packed=*/1, /*stype=*/-1, CHOLMOD_REAL, c);
   if (impl_->A == nullptr) {
-    throw std::runtime_error(
-        fmt::format("CholmodSolver::Analyze(): {}", StatusText(c->status)));
+    throw std::runtime_error(fmt::format("CholmodSolver::Analyze(): {}", StatusText(c->status)));
   }
   std::copy(col_ptr.begin(), col_ptr.end(), static_cast<int*>(impl_->A->p));
   std::copy(row_index.begin(), row_index.end(), static_cast<int*>(impl_->A->i));

@@ -6,8 +6,7 @@
 
 namespace orthodyn {
 
-void CalcGeneralizedForces(const Model& model, const State& state,
-                           Eigen::Ref<Eigen::VectorXd> f) {
+void CalcGeneralizedForces(const Model& model, const State& state, Eigen::Ref<Eigen::VectorXd> f) {
   f.setZero();
   for (const auto& element : model.force_elements()) {
     element->AddGeneralizedForce(model, state, f);

@@ -56,8 +56,8 @@ void CalcOrthonormalityResiduals(const Eigen::VectorXd& x, Eigen::Ref<Eigen::Vec
   for (Eigen::Index b = 0; b < nb; ++b) {
     const Eigen::Map<const Mat34> X(x.data() + kBodyCoords * b);
     const Mat3 C = X.leftCols<3>().transpose() * X.leftCols<3>() - Mat3::Identity();
-    phi.segment<kOrthonormalityRows>(kOrthonormalityRows * b) << C(0, 0), C(0, 1), C(0, 2),
-        C(1, 1), C(1, 2), C(2, 2);
+    phi.segment<kOrthonormalityRows>(kOrthonormalityRows * b) << C(0, 0), C(0, 1), C(0, 2), C(1, 1),
+        C(1, 2), C(2, 2);
   }
 }
 

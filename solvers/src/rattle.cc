@@ -69,11 +69,13 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
     started_ = true;
   }
   if (extra_force != nullptr && extra_force->size() != model.num_coordinates()) {
-    throw std::invalid_argument(fmt::format("Rattle::Step(): extra force has {} entries, expected {}",
-                                            extra_force->size(), model.num_coordinates()));
+    throw std::invalid_argument(
+        fmt::format("Rattle::Step(): extra force has {} entries, expected {}", extra_force->size(),
+                    model.num_coordinates()));
   }
   if (!(h > 0.0) || !std::isfinite(h)) {
-    throw std::invalid_argument(fmt::format("Rattle::Step(): step size must be positive, got {}", h));
+    throw std::invalid_argument(
+        fmt::format("Rattle::Step(): step size must be positive, got {}", h));
   }
   // The factor is reused from the previous step unless the caller moved the state.
   if (state->x != ws.x_factored) FactorAt(*state);
@@ -115,9 +117,10 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
     if (iterations == options_.max_newton_iterations || !std::isfinite(scaled)) {
       const std::string element = ElementWithLargestResidual();
       throw NumericalError(
-          fmt::format("t = {:.6g}: RATTLE: Newton on the position constraints did not converge in "
-                      "{} iterations (max |Φ| = {:.3g} at {}, tolerance {:.3g}); try a smaller step",
-                      t, iterations, residual, element, tolerance),
+          fmt::format(
+              "t = {:.6g}: RATTLE: Newton on the position constraints did not converge in "
+              "{} iterations (max |Φ| = {:.3g} at {}, tolerance {:.3g}); try a smaller step",
+              t, iterations, residual, element, tolerance),
           t, element, iterations, residual);
     }
     ws.s_orth = (-1.0 / h) * ws.phi_orth;
@@ -158,7 +161,8 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   stats_.max_velocity_residual = std::max(stats_.max_velocity_residual, velocity_residual);
   if (options_.track_energy && stats_.energy_defined) {
     const double E = *TotalEnergy(model, *state);
-    stats_.max_energy_error = std::max(stats_.max_energy_error, std::abs(E - stats_.initial_energy));
+    stats_.max_energy_error =
+        std::max(stats_.max_energy_error, std::abs(E - stats_.initial_energy));
   }
 }
 

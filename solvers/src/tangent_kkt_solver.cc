@@ -23,8 +23,8 @@ constexpr int kRefinementSteps = 3;
 constexpr int kOrthK[kOrthonormalityRows] = {0, 0, 0, 1, 1, 2};
 constexpr int kOrthL[kOrthonormalityRows] = {0, 1, 2, 1, 2, 2};
 
-// A = G T for one body block: T ν = vec([Q j(ω) | R v]), so the ω columns are −Σ_k (G_{r_k} Q) j(e_k)
-// and the v columns G_a R.
+// A = G T for one body block: T ν = vec([Q j(ω) | R v]), so the ω columns are −Σ_k (G_{r_k} Q)
+// j(e_k) and the v columns G_a R.
 void TangentJacobian(const Eigen::Ref<const Eigen::MatrixXd>& G, const Mat3& Q, const Mat3& R,
                      Eigen::Ref<Eigen::MatrixXd> A) {
   A.leftCols<3>().setZero();
@@ -171,7 +171,8 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
 }
 
 // CHOLMOD fails only on a pivot ≤ 0; a matrix that is singular in exact arithmetic (redundant
-// joints, a free axis without inertia) usually gives a pivot of round-off size instead. Catch those.
+// joints, a free axis without inertia) usually gives a pivot of round-off size instead. Catch
+// those.
 void TangentKktSolver::CheckPivots(FactorStatus* status) {
   if (!structure_->use_augmented) {
     // (min/max diagonal of L)²: a pivot ratio of 1e-7 or less is singular at double precision.
@@ -191,10 +192,9 @@ void TangentKktSolver::CheckPivots(FactorStatus* status) {
   // a round-off pivot in any ordering. Redundant joint rows are regularized by δ on this path.
   for (int i = 0; i < body_rows; ++i) {
     const double d = std::abs(z_correction_(i));
-    const double diagonal =
-        values[p.body_blocks[static_cast<size_t>(i / kTangentDim)]
-                   .col_start[static_cast<size_t>(i % kTangentDim)] +
-               i % kTangentDim];
+    const double diagonal = values[p.body_blocks[static_cast<size_t>(i / kTangentDim)]
+                                       .col_start[static_cast<size_t>(i % kTangentDim)] +
+                                   i % kTangentDim];
     if (d <= 1e-12 * std::abs(diagonal)) {
       status->ok = false;
       status->failed_row = i;
@@ -216,7 +216,8 @@ void TangentKktSolver::ThrowSingular(const FactorStatus& status, double t) const
       augmented ? structure_->augmented.row_index : structure_->row_index;
   std::vector<std::string> elements;
   auto element_of = [&](int row) {
-    if (row < body_rows) return fmt::format("body '{}'", model.body(BodyIndex(row / kTangentDim)).name());
+    if (row < body_rows)
+      return fmt::format("body '{}'", model.body(BodyIndex(row / kTangentDim)).name());
     const int j = structure_->row_joint[static_cast<size_t>(row - body_rows)];
     return fmt::format("joint '{}'", model.joint(JointIndex(j)).name());
   };
@@ -255,10 +256,11 @@ void TangentKktSolver::ThrowSingular(const FactorStatus& status, double t) const
           ? "the body has no inertia about an axis its joints leave free (zero principal moment)"
           : "these constraint rows are redundant (linearly dependent), or the mechanism is "
             "singular in this configuration";
-  throw NumericalError(fmt::format("t = {:.6g}: factorization of the constraint matrix failed ({}): "
-                                   "{}: {}",
-                                   t, status.message, list.empty() ? "unknown rows" : list, why),
-                       t, list);
+  throw NumericalError(
+      fmt::format("t = {:.6g}: factorization of the constraint matrix failed ({}): "
+                  "{}: {}",
+                  t, status.message, list.empty() ? "unknown rows" : list, why),
+      t, list);
 }
 
 void TangentKktSolver::FillSchur() {
@@ -386,7 +388,8 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;
       const Eigen::Map<const Vec12> normal(normal_[static_cast<size_t>(b.value())].data());
-      sigma.noalias() -= G_[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k) * normal;
+      sigma.noalias() -=
+          G_[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k) * normal;
     }
   }
 
@@ -455,8 +458,8 @@ void TangentKktSolver::SolveAugmented(Eigen::VectorXd* mu) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;
       z_rhs_.segment<kTangentDim>(kTangentDim * b.value()).noalias() +=
-          augmentation_ * A_[static_cast<size_t>(j)].middleCols<kTangentDim>(kTangentDim * k).transpose() *
-          sigma_j;
+          augmentation_ *
+          A_[static_cast<size_t>(j)].middleCols<kTangentDim>(kTangentDim * k).transpose() * sigma_j;
     }
   }
   cholmod_.Solve(z_rhs_.data(), z_.data());
@@ -491,8 +494,8 @@ void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::Vect
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;
-      const Vec12 force = G_[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k)
-                              .transpose() * mu_j;
+      const Vec12 force =
+          G_[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k).transpose() * mu_j;
       residual[static_cast<size_t>(b.value())] -= Eigen::Map<const Mat34>(force.data());
     }
   }

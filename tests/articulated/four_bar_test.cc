@@ -43,7 +43,8 @@ Configuration Solve(double theta) {
   // d/dθ of a e(θ) + b e(φ) − c e(ψ) = 0: [−b sφ, c sψ; b cφ, −c cψ] (φ', ψ') = (a sθ, −a cθ).
   Eigen::Matrix2d J;
   J << -kB * std::sin(c.phi), kC * std::sin(c.psi), kB * std::cos(c.phi), -kC * std::cos(c.psi);
-  const Eigen::Vector2d d = J.lu().solve(Eigen::Vector2d(kA * std::sin(theta), -kA * std::cos(theta)));
+  const Eigen::Vector2d d =
+      J.lu().solve(Eigen::Vector2d(kA * std::sin(theta), -kA * std::cos(theta)));
   c.dphi = d(0);
   c.dpsi = d(1);
   return c;

@@ -106,8 +106,8 @@ TEST(PointSpringDamper, UndampedSpringConservesEnergy) {
   ModelBuilder builder;
   const BodyIndex ball =
       builder.AddBody(Body("ball", 1.0, Vec3(0.1, 0, 0), Vec3(0.01, 0.02, 0.03).asDiagonal()));
-  builder.AddForceElement(std::make_unique<PointSpringDamper>("spring", kWorld, Vec3(0, 0, 1),
-                                                              ball, Vec3(0.2, 0, 0), 30.0, 0.0, 0.4));
+  builder.AddForceElement(std::make_unique<PointSpringDamper>("spring", kWorld, Vec3(0, 0, 1), ball,
+                                                              Vec3(0.2, 0, 0), 30.0, 0.0, 0.4));
   builder.SetGravity(Vec3(0, 0, -9.81));
   const Model model = std::move(builder).Build();
   State s(model);
@@ -153,7 +153,8 @@ TEST(JointSpringDamper, DampedOscillatorConvergesAtOrderTwo) {
     errors.push_back(std::abs(q(0) - exact));
   }
   for (size_t i = 1; i < errors.size(); ++i) {
-    EXPECT_NEAR(std::log2(errors[i - 1] / errors[i]), 2.0, 0.15) << errors[i - 1] << " " << errors[i];
+    EXPECT_NEAR(std::log2(errors[i - 1] / errors[i]), 2.0, 0.15)
+        << errors[i - 1] << " " << errors[i];
   }
 }
 

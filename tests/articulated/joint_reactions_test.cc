@@ -83,7 +83,7 @@ TEST(JointReactions, NewtonEulerBalanceOfEveryBodyInAMovingChain) {
       force += sign * jr.force;
       torque += sign * (jr.torque + (jr.point - x_G).cross(jr.force));
     };
-    add(r[static_cast<size_t>(b)], 1.0);                                 // its own joint
+    add(r[static_cast<size_t>(b)], 1.0);                                       // its own joint
     if (b + 1 < model.num_bodies()) add(r[static_cast<size_t>(b) + 1], -1.0);  // its child's
     const Vec3 inertial_force = bd.mass() * a_G;
     const Vec3 inertial_torque = J * wdot + w.cross(J * w);

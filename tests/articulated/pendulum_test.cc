@@ -93,7 +93,8 @@ TEST(ThinRod, TrajectoryConvergesAtOrderTwoToTheCompoundPendulum) {
     EXPECT_LE(rattle.stats().max_position_residual, 1e-12);
   }
   for (size_t i = 1; i < errors.size(); ++i) {
-    EXPECT_NEAR(std::log2(errors[i - 1] / errors[i]), 2.0, 0.15) << errors[i - 1] << " " << errors[i];
+    EXPECT_NEAR(std::log2(errors[i - 1] / errors[i]), 2.0, 0.15)
+        << errors[i - 1] << " " << errors[i];
   }
 }
 
@@ -106,8 +107,9 @@ TEST(TenLinkPendulum, EnergyErrorStaysBounded) {
   const JointRegistry registry = JointRegistry::WithBuiltins();
   BodyIndex parent = kWorld;
   for (int i = 0; i < n; ++i) {
-    const BodyIndex link = builder.AddBody(Body("link" + std::to_string(i), m, Vec3(L / 2, 0, 0),
-                                                Vec3(1e-4, m * L * L / 12, m * L * L / 12).asDiagonal()));
+    const BodyIndex link =
+        builder.AddBody(Body("link" + std::to_string(i), m, Vec3(L / 2, 0, 0),
+                             Vec3(1e-4, m * L * L / 12, m * L * L / 12).asDiagonal()));
     JointSpec spec;
     spec.name = "j" + std::to_string(i);
     spec.type = "revolute";

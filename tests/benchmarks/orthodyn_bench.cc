@@ -4,8 +4,8 @@
 
 #include "orthodyn/core/joint_space.h"
 #include "orthodyn/core/model.h"
-#include "orthodyn/joints/registry.h"
 #include "orthodyn/core/state.h"
+#include "orthodyn/joints/registry.h"
 #include "orthodyn/solvers/forward_dynamics.h"
 #include "orthodyn/solvers/rattle.h"
 #include "orthodyn/solvers/workspace.h"
@@ -50,14 +50,15 @@ void BM_BodyRattleStep(benchmark::State& bench) {
     rattle.Step(&s, 1e-3);
     benchmark::DoNotOptimize(s.x.data());
   }
-  bench.counters["newton_per_step"] =
-      static_cast<double>(rattle.stats().newton_iterations) / static_cast<double>(rattle.stats().steps);
+  bench.counters["newton_per_step"] = static_cast<double>(rattle.stats().newton_iterations) /
+                                      static_cast<double>(rattle.stats().steps);
 }
 BENCHMARK(BM_BodyRattleStep)->Name("Body/RattleStep");
 
 // A free body: no joint rows, so no CHOLMOD at all (DESIGN §6).
 void BM_FreeBodyRattleStep(benchmark::State& bench) {
-  const Model model = testing::SingleBody(Body("brick", 1.3, Vec3::Zero(), Vec3(1, 2, 2.6).asDiagonal()));
+  const Model model =
+      testing::SingleBody(Body("brick", 1.3, Vec3::Zero(), Vec3(1, 2, 2.6).asDiagonal()));
   State s(model);
   s.SetBody(BodyIndex(0), Mat3::Identity(), Vec3::Zero(), Vec3(0.4, 1.1, -0.7), Vec3::Zero());
   Rattle rattle(model);
@@ -77,8 +78,9 @@ Model RevoluteChain(int n) {
   BodyIndex parent = kWorld;
   const double L = 0.1, m = 0.2;
   for (int i = 0; i < n; ++i) {
-    const BodyIndex link = builder.AddBody(Body("link" + std::to_string(i), m, Vec3(0, 0, -L / 2),
-                                                Vec3(m * L * L / 12, m * L * L / 12, 1e-5).asDiagonal()));
+    const BodyIndex link =
+        builder.AddBody(Body("link" + std::to_string(i), m, Vec3(0, 0, -L / 2),
+                             Vec3(m * L * L / 12, m * L * L / 12, 1e-5).asDiagonal()));
     JointSpec spec;
     spec.name = "j" + std::to_string(i);
     spec.type = "revolute";
@@ -116,7 +118,10 @@ void BM_ChainForwardDynamics(benchmark::State& bench) {
 }
 BENCHMARK(BM_ChainForwardDynamics)
     ->Name("Chain/ForwardDynamics")
-    ->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
     ->Unit(benchmark::kMicrosecond);
 
 void BM_ChainRattleStep(benchmark::State& bench) {
@@ -136,7 +141,10 @@ void BM_ChainRattleStep(benchmark::State& bench) {
 }
 BENCHMARK(BM_ChainRattleStep)
     ->Name("Chain/RattleStep")
-    ->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -115,7 +115,8 @@ TEST(Body, RejectsNegativePrincipalMoment) {
 TEST(Body, WarnsWhenTheTriangleInequalityFails) {
   const Body body("flat", 1.0, Vec3::Zero(), Vec3(1.0, 1.0, 3.0).asDiagonal());
   ASSERT_EQ(body.warnings().size(), 1u);
-  EXPECT_THAT(body.warnings()[0], HasSubstr("body 'flat': inertia violates the triangle inequality"));
+  EXPECT_THAT(body.warnings()[0],
+              HasSubstr("body 'flat': inertia violates the triangle inequality"));
   EXPECT_THAT(body.warnings()[0], HasSubstr("3 > 1 + 1"));
   EXPECT_TRUE(body.has_definite_tangent_inertia());
   // N is indefinite: K0 = diag(1.5, 1.5, -0.5).

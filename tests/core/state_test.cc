@@ -31,16 +31,17 @@ TEST(State, WorldAndBodyVelocitiesDescribeTheSameMotion) {
 TEST(State, RejectsAReflection) {
   State s(1);
   const Mat3 mirror = Vec3(1.0, 1.0, -1.0).asDiagonal();  // RᵀR = I, det R = −1
-  EXPECT_THAT(
-      [&] { s.SetBody(BodyIndex(0), mirror, Vec3::Zero(), Vec3::Zero(), Vec3::Zero()); },
-      ThrowsMessage<StateError>(HasSubstr("body 0: R is a reflection, not a rotation (det R = -1")));
+  EXPECT_THAT([&] { s.SetBody(BodyIndex(0), mirror, Vec3::Zero(), Vec3::Zero(), Vec3::Zero()); },
+              ThrowsMessage<StateError>(
+                  HasSubstr("body 0: R is a reflection, not a rotation (det R = -1")));
 }
 
 TEST(State, RejectsANonOrthonormalMatrix) {
   State s(1);
   EXPECT_THAT(
-      [&] { s.SetBody(BodyIndex(0), 1.01 * Mat3::Identity(), Vec3::Zero(), Vec3::Zero(),
-                      Vec3::Zero()); },
+      [&] {
+        s.SetBody(BodyIndex(0), 1.01 * Mat3::Identity(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero());
+      },
       ThrowsMessage<StateError>(HasSubstr("R is not orthonormal")));
 }
 
@@ -56,8 +57,9 @@ TEST(State, CheckStateNamesTheBody) {
               ThrowsMessage<StateError>(HasSubstr("body 'wheel': Ṙ is not tangent")));
   State u(model);
   u.xdot(10) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT([&] { CheckState(model, u); },
-              ThrowsMessage<StateError>(HasSubstr("body 'wheel': position or velocity is not finite")));
+  EXPECT_THAT(
+      [&] { CheckState(model, u); },
+      ThrowsMessage<StateError>(HasSubstr("body 'wheel': position or velocity is not finite")));
   State wrong(2);
   EXPECT_THAT([&] { CheckState(model, wrong); },
               ThrowsMessage<StateError>(HasSubstr("expected x and xdot of size 12")));

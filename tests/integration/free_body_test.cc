@@ -56,8 +56,8 @@ TEST(FreeBody, ThrownBodyFollowsTheParabolaAndSpinsFreely) {
   const Model spinning = testing::SingleBody(Body("ball", m, Vec3::Zero(), J_G));
   std::mt19937 rng(4);
   const Mat3 R0 = testing::RandomRotation(rng);
-  const Vec3 w0(1.5, -2.0, 3.0);   // world axes
-  const Vec3 vG0(3.0, 1.0, 8.0);   // centre-of-mass velocity
+  const Vec3 w0(1.5, -2.0, 3.0);  // world axes
+  const Vec3 vG0(3.0, 1.0, 8.0);  // centre-of-mass velocity
   const Vec3 xG0(0.0, 0.0, 1.0);
   State s(thrown), t(spinning);
   s.SetBody(BodyIndex(0), R0, xG0 - R0 * c, w0, vG0 - w0.cross(R0 * c));

@@ -15,7 +15,8 @@ namespace {
 
 double FinalRotationError(double h) {
   ModelBuilder builder;
-  const BodyIndex top = builder.AddBody(Body("top", 1.0, Vec3::Zero(), Vec3(2, 2, 3.5).asDiagonal()));
+  const BodyIndex top =
+      builder.AddBody(Body("top", 1.0, Vec3::Zero(), Vec3(2, 2, 3.5).asDiagonal()));
   builder.AddJoint(testing::Spherical("pivot", kWorld, top, Vec3::Zero(), Vec3::Zero()));
   const Model model = std::move(builder).Build();
   const Vec3 omega0(0.3, -1.1, 2.0);
@@ -24,7 +25,8 @@ double FinalRotationError(double h) {
   Rattle rattle(model);
   const long steps = std::lround(10.0 / h);
   for (long n = 0; n < steps; ++n) rattle.Step(&s, h);
-  return (s.R(top) - testing::SymmetricBodyRotation(2.0, 3.5, omega0, Mat3::Identity(), s.t)).norm();
+  return (s.R(top) - testing::SymmetricBodyRotation(2.0, 3.5, omega0, Mat3::Identity(), s.t))
+      .norm();
 }
 
 TEST(SymmetricTop, ConvergesAtOrderTwoToTheClosedForm) {

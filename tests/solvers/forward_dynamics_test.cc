@@ -38,8 +38,8 @@ TEST(ForwardDynamics, LambdaOfTheTorqueFreeTopIsTheInternalStressOfLemma2) {
     const Mat3& Lambda = ws.Lambda[0];
     EXPECT_LE((Lambda - expected).norm(), 1e-10 * expected.norm()) << "trial " << trial;
     EXPECT_LE((Lambda - Lambda.transpose()).norm(), 1e-12 * Lambda.norm());
-    const Vec3 eig = Eigen::SelfAdjointEigenSolver<Mat3>(0.5 * (Lambda + Lambda.transpose()))
-                         .eigenvalues();
+    const Vec3 eig =
+        Eigen::SelfAdjointEigenSolver<Mat3>(0.5 * (Lambda + Lambda.transpose())).eigenvalues();
     EXPECT_LE(eig.maxCoeff(), 1e-12 * Lambda.norm());
   }
 }

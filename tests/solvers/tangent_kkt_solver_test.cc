@@ -30,9 +30,9 @@ Chain MakeChain(std::mt19937& rng) {
   BodyIndex parent = kWorld;
   for (int i = 0; i < 3; ++i) {
     const Vec3 moments = (i == 1) ? Vec3(1.0, 1.0, 3.0) : Vec3(0.5, 0.6, 0.9) * (1.0 + 0.3 * i);
-    const BodyIndex b = builder.AddBody(Body("b" + std::to_string(i), 1.0 + 0.5 * i,
-                                             testing::RandomVector(rng, 0.3),
-                                             Mat3(moments.asDiagonal())));
+    const BodyIndex b =
+        builder.AddBody(Body("b" + std::to_string(i), 1.0 + 0.5 * i,
+                             testing::RandomVector(rng, 0.3), Mat3(moments.asDiagonal())));
     const Vec3 p_P = testing::RandomVector(rng, 0.5), p_C = testing::RandomVector(rng, 0.5);
     builder.AddJoint(testing::Spherical("s" + std::to_string(i), parent, b, p_P, p_C));
     pivots.emplace_back(p_P, p_C);

@@ -47,8 +47,8 @@ inline Model BuildChainModel(const std::vector<ChainLink>& links, const Vec3& gr
   BodyIndex parent = kWorld;
   for (size_t i = 0; i < links.size(); ++i) {
     const ChainLink& link = links[i];
-    const BodyIndex body = builder.AddBody(
-        Body("link" + std::to_string(i), link.mass, link.com, link.inertia_G));
+    const BodyIndex body =
+        builder.AddBody(Body("link" + std::to_string(i), link.mass, link.com, link.inertia_G));
     auto joint = registry.Create(ChainJointSpec(link, static_cast<int>(i), parent, body));
     const int nq = joint->num_positions();
     const JointIndex j = builder.AddJoint(std::move(joint));

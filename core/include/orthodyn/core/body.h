@@ -9,7 +9,8 @@
 namespace orthodyn {
 
 /// A body's inertia as URDF writes it: the mass, the inertial frame (origin xyz and rpy in the body
-/// frame) and the six entries of the inertia tensor about the centre of mass in that inertial frame.
+/// frame) and the six entries of the inertia tensor about the centre of mass in that inertial
+/// frame.
 struct UrdfInertial {
   double mass = 0.0;
   Vec3 xyz = Vec3::Zero();
@@ -21,13 +22,14 @@ struct UrdfInertial {
 ///
 /// From the mass m, the centre of mass c (body frame) and the inertia J_G about the centre of mass
 /// (body axes) it derives J_A (about the body frame origin A), the pseudo-inertia
-/// N = [K0, m c; m cᵀ, m] with K0 = ½ tr(J_A) I − J_A (DESIGN §1), whose Kronecker product with I₃ is
-/// the constant 12×12 mass matrix, and the 6×6 tangent-space inertia used by the solvers.
+/// N = [K0, m c; m cᵀ, m] with K0 = ½ tr(J_A) I − J_A (DESIGN §1), whose Kronecker product with I₃
+/// is the constant 12×12 mass matrix, and the 6×6 tangent-space inertia used by the solvers.
 ///
 /// Construction rejects what leaves the motion undefined: a non-finite number, m ≤ 0, an
 /// unsymmetric inertia, a negative principal moment. It accepts, with a warning in warnings(), what
-/// real robot files contain although it is non-physical: principal moments that violate the triangle
-/// inequality (N indefinite) or a zero principal moment (N singular). Nothing in orthodyn inverts N.
+/// real robot files contain although it is non-physical: principal moments that violate the
+/// triangle inequality (N indefinite) or a zero principal moment (N singular). Nothing in orthodyn
+/// inverts N.
 ///
 /// @code
 ///   Body top = Body("top", 1.0, Vec3::Zero(), Vec3(2.0, 2.0, 3.5).asDiagonal());

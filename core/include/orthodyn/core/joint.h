@@ -27,14 +27,14 @@ struct JointInput {
 /// Everything a factory needs to build one joint, whatever its type. `name` and `source` appear in
 /// every message about the joint.
 struct JointSpec {
-  std::string name;               ///< "elbow"
-  std::string type;               ///< registry key: "spherical", "acme.gear"
-  std::vector<BodyIndex> bodies;  ///< parent first, then child; kWorld allowed
-  Mat34 X_PJ = Mat34::Identity(); ///< joint frame J on the parent: [R_PJ | p_PoJo_P]
-  Mat34 X_CJ = Mat34::Identity(); ///< joint frame J on the child
-  Vec3 axis = Vec3::UnitZ();      ///< in J, unit length
+  std::string name;                ///< "elbow"
+  std::string type;                ///< registry key: "spherical", "acme.gear"
+  std::vector<BodyIndex> bodies;   ///< parent first, then child; kWorld allowed
+  Mat34 X_PJ = Mat34::Identity();  ///< joint frame J on the parent: [R_PJ | p_PoJo_P]
+  Mat34 X_CJ = Mat34::Identity();  ///< joint frame J on the child
+  Vec3 axis = Vec3::UnitZ();       ///< in J, unit length
   std::map<std::string, std::string> attributes;  ///< plugin parameters, as written
-  std::string source;             ///< "robot.urdf: joint 'elbow'", or empty for code
+  std::string source;  ///< "robot.urdf: joint 'elbow'", or empty for code
   /// Recorded for later use by limit elements, not enforced (one entry per joint velocity, or
   /// empty): position limits, effort and velocity limits as URDF gives them.
   std::vector<double> lower, upper, effort_limit, velocity_limit;
@@ -77,6 +77,7 @@ class ORTHODYN_EXPORT Joint {
                              Eigen::Ref<Eigen::MatrixXd> H) const;
 
   /// @name Joint coordinates
+  // clang-format off
   /// CONVENTIONS (a contract between the built-in joints, the tree placement and the independent
   /// joint-space reference of the tests — the "convention table"):
   /// ## orthodyn joint-coordinate conventions (shared contract — follow exactly)
@@ -105,6 +106,7 @@ class ORTHODYN_EXPORT Joint {
   /// A joint effort τ (size nv) is the generalized force conjugate to v (its power is τᵀ v). "Joint-space
   /// acceleration" means v̇ (= q̈ for every type except spherical).
   ///
+  // clang-format on
   /// Joints that have them (revolute, prismatic, universal, ...) expose nq positions q and nv
   /// velocities v, with v = V(x) ẋ. v need not be q̇: a spherical joint's v is the relative angular
   /// velocity. Joints without coordinates (distance, point-on-line, couplings) keep nq = nv = 0.
@@ -128,8 +130,9 @@ class ORTHODYN_EXPORT Joint {
   void CalcRelativePose(Eigen::Ref<const Eigen::VectorXd> q, Mat34* X_JpJc) const;
   /// The angular velocity of Jc relative to Jp and the velocity ṗ_rel of Jc's origin as seen in Jp,
   /// both in Jp axes, for joint positions q and velocities v.
-  void CalcRelativeVelocity(Eigen::Ref<const Eigen::VectorXd> q, Eigen::Ref<const Eigen::VectorXd> v,
-                            Vec3* omega_rel, Vec3* pdot_rel) const;
+  void CalcRelativeVelocity(Eigen::Ref<const Eigen::VectorXd> q,
+                            Eigen::Ref<const Eigen::VectorXd> v, Vec3* omega_rel,
+                            Vec3* pdot_rel) const;
   ///@}
 
  protected:
@@ -147,8 +150,7 @@ class ORTHODYN_EXPORT Joint {
   /// called when num_velocities() > 0.
   virtual void DoCalcPositions(const JointInput& in, Eigen::Ref<Eigen::VectorXd> q) const;
   virtual void DoCalcVelocityMap(const JointInput& in, Eigen::Ref<Eigen::MatrixXd> V) const;
-  virtual void DoCalcVelocityMapBias(const JointInput& in,
-                                     Eigen::Ref<Eigen::VectorXd> bias) const;
+  virtual void DoCalcVelocityMapBias(const JointInput& in, Eigen::Ref<Eigen::VectorXd> bias) const;
   virtual void DoCalcRelativePose(Eigen::Ref<const Eigen::VectorXd> q, Mat34* X_JpJc) const;
   virtual void DoCalcRelativeVelocity(Eigen::Ref<const Eigen::VectorXd> q,
                                       Eigen::Ref<const Eigen::VectorXd> v, Vec3* omega_rel,

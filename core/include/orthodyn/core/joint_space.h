@@ -18,8 +18,9 @@ struct State;
 /// constraint.
 ///
 /// Joint positions q and velocities v are stacked in the order of the tree joints as they appear in
-/// the model, each with the joint's own convention (core/joint.h). From (q, v) the view places every
-/// body so that all tree joints hold to round-off; from a state it reads (q, v) and, from ẍ, v̇.
+/// the model, each with the joint's own convention (core/joint.h). From (q, v) the view places
+/// every body so that all tree joints hold to round-off; from a state it reads (q, v) and, from ẍ,
+/// v̇.
 ///
 /// @code
 ///   JointSpace space(model);
@@ -50,7 +51,8 @@ class ORTHODYN_EXPORT JointSpace {
   void GetVelocityDerivatives(const State& state, const Eigen::VectorXd& xddot,
                               Eigen::VectorXd* vdot) const;
   /// f += Vᵀ τ: the generalized forces of joint efforts τ (one per joint velocity).
-  void AddEffort(const State& state, const Eigen::VectorXd& tau, Eigen::Ref<Eigen::VectorXd> f) const;
+  void AddEffort(const State& state, const Eigen::VectorXd& tau,
+                 Eigen::Ref<Eigen::VectorXd> f) const;
 
  private:
   const Model* model_;

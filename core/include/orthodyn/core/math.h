@@ -18,7 +18,8 @@ inline Vec3 Vee(const Mat3& A) {
   return 0.5 * Vec3(A(2, 1) - A(1, 2), A(0, 2) - A(2, 0), A(1, 0) - A(0, 1));
 }
 
-/// exp(j(w)), by Rodrigues' formula with a series near w = 0 so that it stays accurate to round-off.
+/// exp(j(w)), by Rodrigues' formula with a series near w = 0 so that it stays accurate to
+/// round-off.
 ORTHODYN_EXPORT Mat3 ExpSkew(const Vec3& w);
 
 /// URDF's rpy: R = Rz(yaw) Ry(pitch) Rx(roll) (fixed axes x, y, z).

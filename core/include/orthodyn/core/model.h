@@ -37,7 +37,8 @@ class ORTHODYN_EXPORT Model {
   const Vec3& gravity() const { return gravity_; }
   std::optional<BodyIndex> FindBody(std::string_view name) const;
   std::optional<JointIndex> FindJoint(std::string_view name) const;
-  /// Non-fatal findings of the build, one sentence each (bodies with indefinite or singular N, ...).
+  /// Non-fatal findings of the build, one sentence each (bodies with indefinite or singular N,
+  /// ...).
   const std::vector<std::string>& warnings() const { return warnings_; }
   /// "body 'x'" or "world", for messages.
   std::string BodyLabel(BodyIndex b) const;

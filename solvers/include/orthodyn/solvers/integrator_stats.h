@@ -9,13 +9,14 @@ struct IntegratorStats {
   std::int64_t steps = 0;
   std::int64_t rejected_steps = 0;
   std::int64_t newton_iterations = 0;
-  int symbolic_analyses = 0;             ///< CHOLMOD analyses: one per Workspace
+  int symbolic_analyses = 0;  ///< CHOLMOD analyses: one per Workspace
   std::int64_t numeric_factorizations = 0;
-  double max_position_residual = 0.0;   ///< largest max |Φ| (joint and orthonormality rows) after a step
-  double max_velocity_residual = 0.0;   ///< largest max |G ẋ| after a step
-  bool energy_defined = false;          ///< false when a force element is not conservative
+  double max_position_residual =
+      0.0;  ///< largest max |Φ| (joint and orthonormality rows) after a step
+  double max_velocity_residual = 0.0;  ///< largest max |G ẋ| after a step
+  bool energy_defined = false;         ///< false when a force element is not conservative
   double initial_energy = 0.0;
-  double max_energy_error = 0.0;        ///< largest |E − E₀| over the steps
+  double max_energy_error = 0.0;  ///< largest |E − E₀| over the steps
 };
 
 }  // namespace orthodyn

@@ -25,7 +25,7 @@ struct JointReaction {
 /// moment 2 vee(skew(Q Rᵀ)) about the body origin (DESIGN §1), moved to the joint point. Computed
 /// only on request (DESIGN §6).
 /// @pre ws holds forward dynamics for `state`.
-ORTHODYN_EXPORT void CalcJointReactions(const Model& model, const State& state,
-                                        const Workspace& ws, std::vector<JointReaction>* reactions);
+ORTHODYN_EXPORT void CalcJointReactions(const Model& model, const State& state, const Workspace& ws,
+                                        std::vector<JointReaction>* reactions);
 
 }  // namespace orthodyn

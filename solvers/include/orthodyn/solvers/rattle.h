@@ -23,9 +23,9 @@ struct RattleOptions {
 /// constraints (orthonormality and joints) hold to solver tolerance after every step.
 ///
 /// One step: half kick and drift with the multipliers chosen by simplified Newton so that
-/// Φ(x_{n+1}) = 0 (the Newton matrix is the KKT matrix at x_n), then a half kick at x_{n+1} projected
-/// onto G(x_{n+1}) ẋ = 0. The factor at x_{n+1} serves that projection and the next step's Newton,
-/// so a run costs one numeric factorization per step (plus one at the start).
+/// Φ(x_{n+1}) = 0 (the Newton matrix is the KKT matrix at x_n), then a half kick at x_{n+1}
+/// projected onto G(x_{n+1}) ẋ = 0. The factor at x_{n+1} serves that projection and the next
+/// step's Newton, so a run costs one numeric factorization per step (plus one at the start).
 ///
 /// @code
 ///   Rattle rattle(model);

@@ -70,22 +70,22 @@ class ORTHODYN_EXPORT TangentKktSolver {
   const Model* model_;
   std::shared_ptr<const KktStructure> structure_;
   CholmodSolver cholmod_;
-  std::vector<Mat3> R_;               // R̄ per body
-  std::vector<Mat3> Q_;               // R̄⁻ᵀ per body
-  std::vector<Mat6> M6_;              // per body: Tᵀ M T at R̄
+  std::vector<Mat3> R_;                   // R̄ per body
+  std::vector<Mat3> Q_;                   // R̄⁻ᵀ per body
+  std::vector<Mat6> M6_;                  // per body: Tᵀ M T at R̄
   std::vector<Eigen::LLT<Mat6>> M6_llt_;  // per body, Schur path only
-  std::vector<Eigen::MatrixXd> G_;    // per joint: m × 12 nb
-  std::vector<Eigen::MatrixXd> A_;    // per joint: m × 6 nb, G T
-  std::vector<Eigen::MatrixXd> Y_;    // per joint: 6 nb × m, M₆⁻¹ Aᵀ per body block
-  Eigen::MatrixXd block_;             // scratch for one S block
-  std::vector<Mat34> normal_;         // per body: the normal part [R S | 0]
-  std::vector<Vec6> nu_;              // per body: tangent velocity
-  mutable std::vector<Mat34> residual_;  // per body: M u − r − Gᵀμ, for RecoverLambda
-  Eigen::VectorXd sigma_, mu_rhs_;    // joint rows
+  std::vector<Eigen::MatrixXd> G_;        // per joint: m × 12 nb
+  std::vector<Eigen::MatrixXd> A_;        // per joint: m × 6 nb, G T
+  std::vector<Eigen::MatrixXd> Y_;        // per joint: 6 nb × m, M₆⁻¹ Aᵀ per body block
+  Eigen::MatrixXd block_;                 // scratch for one S block
+  std::vector<Mat34> normal_;             // per body: the normal part [R S | 0]
+  std::vector<Vec6> nu_;                  // per body: tangent velocity
+  mutable std::vector<Mat34> residual_;   // per body: M u − r − Gᵀμ, for RecoverLambda
+  Eigen::VectorXd sigma_, mu_rhs_;        // joint rows
   // augmented path: (6 nb + joint rows)
   Eigen::VectorXd z_, z_rhs_, z_residual_, z_correction_;
-  double augmentation_ = 0.0;         // w
-  double regularization_ = 0.0;       // δ
+  double augmentation_ = 0.0;    // w
+  double regularization_ = 0.0;  // δ
 
   void CheckPivots(FactorStatus* status);
   [[noreturn]] void ThrowSingular(const FactorStatus& status, double t) const;

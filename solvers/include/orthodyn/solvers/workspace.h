@@ -36,20 +36,20 @@ class ORTHODYN_EXPORT Workspace {
   void CheckBelongsTo(const Model& model) const;
 
   // Acceleration stage (forward dynamics) outputs.
-  Eigen::VectorXd xddot;      ///< (12 nb) ẍ
-  Eigen::VectorXd mu;         ///< (joint rows) joint multipliers: joint force on the bodies = Gᵀμ
-  std::vector<Mat3> Lambda;   ///< (nb) orthonormality multipliers, if options().compute_lambda
+  Eigen::VectorXd xddot;     ///< (12 nb) ẍ
+  Eigen::VectorXd mu;        ///< (joint rows) joint multipliers: joint force on the bodies = Gᵀμ
+  std::vector<Mat3> Lambda;  ///< (nb) orthonormality multipliers, if options().compute_lambda
 
   // Scratch, by use.
-  Eigen::VectorXd f;          ///< (12 nb) generalized force of the force elements
-  Eigen::VectorXd rhs;        ///< (12 nb) first block of a KKT right-hand side
-  Eigen::VectorXd s_orth;     ///< (6 nb) orthonormality rows of a right-hand side
-  Eigen::VectorXd s_joint;    ///< (joint rows) joint rows of a right-hand side
-  Eigen::VectorXd phi_orth;   ///< (6 nb) orthonormality residual
-  Eigen::VectorXd phi_joint;  ///< (joint rows) joint residual
-  Eigen::VectorXd u, du;      ///< (12 nb) velocity unknowns of an integrator
-  Eigen::VectorXd x_trial;    ///< (12 nb) a trial configuration
-  Eigen::VectorXd x_factored; ///< (12 nb) where the current factor was computed
+  Eigen::VectorXd f;           ///< (12 nb) generalized force of the force elements
+  Eigen::VectorXd rhs;         ///< (12 nb) first block of a KKT right-hand side
+  Eigen::VectorXd s_orth;      ///< (6 nb) orthonormality rows of a right-hand side
+  Eigen::VectorXd s_joint;     ///< (joint rows) joint rows of a right-hand side
+  Eigen::VectorXd phi_orth;    ///< (6 nb) orthonormality residual
+  Eigen::VectorXd phi_joint;   ///< (joint rows) joint residual
+  Eigen::VectorXd u, du;       ///< (12 nb) velocity unknowns of an integrator
+  Eigen::VectorXd x_trial;     ///< (12 nb) a trial configuration
+  Eigen::VectorXd x_factored;  ///< (12 nb) where the current factor was computed
 
   JointInputs inputs;
   TangentKktSolver kkt;
