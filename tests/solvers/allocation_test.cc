@@ -1,0 +1,84 @@
+// The stepping loop allocates nothing (DEVELOPERS standards): every buffer lives in the
+// Workspace. This executable replaces the global operator new to count allocations, so it is a
+// test binary of its own.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "orthodyn/core/joint_force_elements.h"
+#include "orthodyn/core/joint_space.h"
+#include "orthodyn/core/model.h"
+#include "orthodyn/core/state.h"
+#include "orthodyn/joints/registry.h"
+#include "orthodyn/solvers/forward_dynamics.h"
+#include "orthodyn/solvers/rattle.h"
+#include "orthodyn/solvers/workspace.h"
+
+namespace {
+std::atomic<long> allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  ++allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace orthodyn {
+namespace {
+
+// A chain with every kind of work a step does: joints of several types, gravity, a damper, a
+// point spring, an effort.
+Model BusyChain() {
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  ModelBuilder builder;
+  const char* types[] = {"revolute", "universal", "spherical", "prismatic", "revolute"};
+  BodyIndex parent = kWorld;
+  for (int i = 0; i < 5; ++i) {
+    const BodyIndex body = builder.AddBody(Body("b" + std::to_string(i), 1.0, Vec3(0, 0, -0.2),
+                                                Vec3(0.02, 0.03, 0.01).asDiagonal()));
+    JointSpec spec;
+    spec.name = "j" + std::to_string(i);
+    spec.type = types[i];
+    spec.bodies = {parent, body};
+    spec.axis = Vec3(1, 0.2, 0).normalized();
+    if (parent != kWorld) spec.X_PJ.col(3) = Vec3(0, 0, -0.4);
+    auto joint = registry.Create(spec);
+    const int nq = joint->num_positions();
+    const JointIndex j = builder.AddJoint(std::move(joint));
+    if (nq == 1) {
+      builder.AddForceElement(std::make_unique<JointSpringDamper>(
+          "d" + std::to_string(i), j, 0.5, 0.1, Eigen::VectorXd::Zero(1)));
+    }
+    parent = body;
+  }
+  builder.AddForceElement(std::make_unique<PointSpringDamper>(
+      "spring", kWorld, Vec3(0.3, 0, 0), BodyIndex(4), Vec3::Zero(), 10.0, 0.2, 1.0));
+  builder.SetGravity(Vec3(0, 0, -9.81));
+  return std::move(builder).Build();
+}
+
+TEST(Allocation, RattleStepsAndForwardDynamicsAllocateNothing) {
+  const Model model = BusyChain();
+  const JointSpace space(model);
+  State s(model);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(space.num_positions(), 0.1);
+  space.SetState(q, Eigen::VectorXd::Constant(space.num_velocities(), 0.2), &s);
+  Rattle rattle(model);
+  Workspace ws(model);
+  rattle.Step(&s, 1e-3);  // the first step sizes CHOLMOD's own workspaces
+  CalcForwardDynamics(model, s, &ws);
+  const long before = allocations.load();
+  for (int n = 0; n < 200; ++n) rattle.Step(&s, 1e-3);
+  for (int n = 0; n < 20; ++n) CalcForwardDynamics(model, s, &ws);
+  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_GT(rattle.stats().steps, 200);
+}
+
+}  // namespace
+}  // namespace orthodyn
