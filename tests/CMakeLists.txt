@@ -27,8 +27,11 @@ orthodyn_add_test(integration_test SOURCES
 add_subdirectory(consumer)
 
 # Test folders that own their CMakeLists.txt.
-foreach(dir articulated joints plugins reference)
+foreach(dir articulated io joints plugins reference)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Replaces the global operator new, so it must be an executable of its own.
+orthodyn_add_test(allocation_test SOURCES solvers/allocation_test.cc)
