@@ -8,6 +8,7 @@
 
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/force_element.h"
+#include "orthodyn/joints/registry.h"
 #include "orthodyn/solvers/forward_dynamics.h"
 #include "orthodyn/solvers/workspace.h"
 #include "testing/scenes.h"
@@ -186,6 +187,37 @@ TEST(TangentKktSolver, NamesRedundantJoints) {
     EXPECT_THAT(e.what(), HasSubstr("joint 'second'"));
     EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("joint 'hinge'")));
     EXPECT_THAT(e.what(), HasSubstr("redundant"));
+  }
+}
+
+// Two revolutes on the same pair of bodies: ten rows where five suffice.
+TEST(TangentKktSolver, NamesTwoRevolutesOnTheSamePair) {
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  ModelBuilder builder;
+  const BodyIndex a = builder.AddBody(Body("arm", 1.0, Vec3(0.3, 0, 0), Mat3::Identity()));
+  const BodyIndex b = builder.AddBody(Body("hand", 1.0, Vec3(0.2, 0, 0), Mat3::Identity()));
+  for (const char* name : {"shoulder", "elbow", "elbow_again"}) {
+    JointSpec spec;
+    spec.name = name;
+    spec.type = "revolute";
+    spec.bodies = {std::string(name) == "shoulder" ? kWorld : a,
+                   std::string(name) == "shoulder" ? a : b};
+    if (spec.bodies[0] == a) spec.X_PJ.col(3) = Vec3(0.6, 0, 0);
+    builder.AddJoint(registry.Create(spec));
+  }
+  builder.SetGravity(Vec3(0, 0, -9.81));
+  const Model model = std::move(builder).Build();
+  State s(model);
+  s.X(b).col(3) = Vec3(0.6, 0, 0);
+  Workspace ws(model);
+  try {
+    CalcForwardDynamics(model, s, &ws);
+    FAIL() << "expected a NumericalError";
+  } catch (const NumericalError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("joint 'elbow'"));
+    EXPECT_THAT(e.what(), HasSubstr("joint 'elbow_again'"));
+    EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("joint 'shoulder'")));
+    EXPECT_THAT(e.what(), HasSubstr("t = 0"));
   }
 }
 
