@@ -11,21 +11,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-Model HeavyTop() {
-  ModelBuilder builder;
-  const BodyIndex top =
-      builder.AddBody(Body("top", 2.0, Vec3(0.0, 0.0, 0.4), Vec3(0.3, 0.3, 0.5).asDiagonal()));
-  builder.AddJoint(testing::Spherical("pivot", kWorld, top, Vec3::Zero(), Vec3::Zero()));
-  builder.SetGravity(Vec3(0.0, 0.0, -9.81));
-  return std::move(builder).Build();
-}
-
-State SpinningTop(const Model& model) {
-  State s(model);
-  s.SetBody(BodyIndex(0), ExpSkew(Vec3(0.3, 0.0, 0.0)), Vec3::Zero(), Vec3(0.1, 0.2, 20.0),
-            Vec3::Zero(), VelocityFrame::kBodyAxes);
-  return s;
-}
+using testing::HeavyTop;
+using testing::SpinningTop;
 
 TEST(Rattle, AnalysesOnceAndFactorsOncePerStep) {
   const Model model = HeavyTop();

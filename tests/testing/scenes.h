@@ -44,4 +44,22 @@ inline std::unique_ptr<Joint> Spherical(std::string name, BodyIndex parent, Body
   return std::make_unique<SphericalJoint>(std::move(spec));
 }
 
+/// A heavy top: centre of mass 0.4 m above a ball joint at the world origin, under gravity.
+inline Model HeavyTop() {
+  ModelBuilder builder;
+  const BodyIndex top =
+      builder.AddBody(Body("top", 2.0, Vec3(0.0, 0.0, 0.4), Vec3(0.3, 0.3, 0.5).asDiagonal()));
+  builder.AddJoint(Spherical("pivot", kWorld, top, Vec3::Zero(), Vec3::Zero()));
+  builder.SetGravity(Vec3(0.0, 0.0, -9.81));
+  return std::move(builder).Build();
+}
+
+/// The heavy top tilted 0.3 rad, spinning at 20 rad/s about its axis.
+inline State SpinningTop(const Model& model) {
+  State s(model);
+  s.SetBody(BodyIndex(0), ExpSkew(Vec3(0.3, 0.0, 0.0)), Vec3::Zero(), Vec3(0.1, 0.2, 20.0),
+            Vec3::Zero(), VelocityFrame::kBodyAxes);
+  return s;
+}
+
 }  // namespace orthodyn::testing
