@@ -15,17 +15,15 @@ Model& Model::operator=(Model&&) noexcept = default;
 Model::~Model() = default;
 
 std::optional<BodyIndex> Model::FindBody(std::string_view name) const {
-  for (size_t i = 0; i < bodies_.size(); ++i) {
-    if (bodies_[i].name() == name) return BodyIndex(static_cast<int>(i));
-  }
-  return std::nullopt;
+  const auto it = body_by_name_.find(std::string(name));
+  if (it == body_by_name_.end()) return std::nullopt;
+  return BodyIndex(it->second);
 }
 
 std::optional<JointIndex> Model::FindJoint(std::string_view name) const {
-  for (size_t i = 0; i < joints_.size(); ++i) {
-    if (joints_[i]->name() == name) return JointIndex(static_cast<int>(i));
-  }
-  return std::nullopt;
+  const auto it = joint_by_name_.find(std::string(name));
+  if (it == joint_by_name_.end()) return std::nullopt;
+  return JointIndex(it->second);
 }
 
 std::string Model::BodyLabel(BodyIndex b) const {
@@ -48,6 +46,7 @@ BodyIndex ModelBuilder::AddBody(Body body) {
         "ModelBuilder::AddBody(): body '{}': a body of that name exists already", body.name()));
   }
   for (const std::string& w : body.warnings()) model_->warnings_.push_back(w);
+  model_->body_by_name_.emplace(body.name(), model_->num_bodies());
   model_->bodies_.push_back(std::move(body));
   return BodyIndex(model_->num_bodies() - 1);
 }
@@ -75,6 +74,7 @@ JointIndex ModelBuilder::AddJoint(std::unique_ptr<Joint> joint) {
       }
     }
   }
+  model_->joint_by_name_.emplace(joint->name(), model_->num_joints());
   model_->row_offsets_.push_back(model_->num_joint_rows_);
   model_->num_joint_rows_ += joint->num_rows();
   model_->joints_.push_back(std::move(joint));

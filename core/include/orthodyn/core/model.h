@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "orthodyn/core/body.h"
@@ -54,6 +55,8 @@ class ORTHODYN_EXPORT Model {
   std::vector<std::unique_ptr<ForceElement>> forces_;
   Vec3 gravity_ = Vec3::Zero();
   std::vector<std::string> warnings_;
+  // name → index, so that building a model of n bodies costs O(n), not O(n²) name comparisons
+  std::unordered_map<std::string, int> body_by_name_, joint_by_name_;
 };
 
 /// Collects bodies, joints and force elements, checks them, and builds an immutable Model.
