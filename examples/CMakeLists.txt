@@ -1,1 +1,2 @@
 add_subdirectory(symmetric_top)
+add_subdirectory(screw_plugin)

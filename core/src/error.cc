@@ -8,6 +8,7 @@
 namespace orthodyn {
 
 ModelError::~ModelError() = default;
+PluginError::~PluginError() = default;
 StateError::~StateError() = default;
 
 NumericalError::NumericalError(const std::string& message, double t, std::string element,

@@ -15,6 +15,15 @@ class ORTHODYN_EXPORT ModelError : public std::invalid_argument {
   ~ModelError() override;
 };
 
+/// A joint plugin that cannot be loaded: the file cannot be opened, has no entry point
+/// `orthodyn_register_joints`, was built against another plugin interface version, or its
+/// registration failed. The message names the file and the problem.
+class ORTHODYN_EXPORT PluginError : public ModelError {
+ public:
+  using ModelError::ModelError;
+  ~PluginError() override;
+};
+
 /// A state that cannot be simulated: a reflection instead of a rotation, wrong sizes, NaN.
 class ORTHODYN_EXPORT StateError : public std::invalid_argument {
  public:

@@ -33,19 +33,23 @@ class ORTHODYN_EXPORT JointRegistry {
   /// planar, weld (alias fixed), distance, point_on_line, point_in_plane.
   static JointRegistry WithBuiltins();
 
-  /// @throws std::invalid_argument if `type` is empty or already registered, or, for a type
-  ///   registered by a plugin, has no vendor prefix ("acme.gear"), which keeps plain names free
-  ///   for built-ins.
+  /// @throws std::invalid_argument if `type` is empty or already registered, if `factory` is
+  ///   empty, or, for a type registered by a plugin, has no vendor prefix ("acme.gear"), which
+  ///   keeps plain names free for built-ins.
   void Register(std::string type, JointFactory factory);
   bool Contains(const std::string& type) const;
 
   /// @throws ModelError naming spec.source and spec.name for an unknown type, listing the
-  ///   registered ones; whatever the factory throws for a bad spec.
+  ///   registered ones (and the closest one, for a near miss); whatever the factory throws for a
+  ///   bad spec; std::logic_error if the factory returns null.
   std::unique_ptr<Joint> Create(const JointSpec& spec) const;
 
   /// Loads a plugin: dlopen(path, RTLD_NOW | RTLD_LOCAL), looks up the entry point
   /// `orthodyn_register_joints`, checks its interface version, and lets it register its types.
   /// The library is never unloaded, since joints created from it keep its code.
+  /// Registration is all or nothing: if the plugin fails, the types it registered are removed.
+  /// Loading the same plugin into a second registry works; into the same registry twice, it fails
+  /// (its types are already registered). Entry-point protocol: orthodyn/joints/plugin.h.
   /// @throws PluginError naming the file and the problem: cannot be opened (with dlerror()), no
   ///   entry point, another interface version, or registration failed.
   void LoadPlugin(const std::filesystem::path& path);
