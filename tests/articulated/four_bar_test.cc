@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include "orthodyn/core/math.h"
 #include "orthodyn/core/state.h"
@@ -154,6 +155,11 @@ TEST(FourBar, StaysOnTheManifoldAndMatchesTheOneDofReference) {
       worst = std::max(worst, std::abs(unwrapped - theta_ref));
     }
   }
+  std::printf(
+      "four-bar: crank turned %.3f rad; max |crank - reference| %.3e rad; max |Phi| %.3e; "
+      "max |G xdot| %.3e\n",
+      unwrapped - theta0, worst, rattle.stats().max_position_residual,
+      rattle.stats().max_velocity_residual);
   EXPECT_GT(unwrapped - theta0, 4.0);  // the crank really turns
   EXPECT_LE(rattle.stats().max_position_residual, 1e-10);
   EXPECT_LE(rattle.stats().max_velocity_residual, 1e-10);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "orthodyn/core/invariants.h"
 #include "orthodyn/core/joint_space.h"
@@ -137,6 +138,10 @@ TEST(TenLinkPendulum, EnergyErrorStaysBounded) {
     worst_100 = std::max(worst_100, error);
     if (step <= 10000) worst_10 = worst_100;
   }
+  std::printf(
+      "10-link pendulum: max relative energy error over [0, 10 s] %.3e, over [0, 100 s] "
+      "%.3e\n",
+      worst_10, worst_100);
   EXPECT_LT(worst_100, 2.0 * worst_10) << "[0,10]: " << worst_10 << "  [0,100]: " << worst_100;
   EXPECT_LE(rattle.stats().max_position_residual, 1e-12);
   EXPECT_LE(rattle.stats().max_velocity_residual, 1e-10);

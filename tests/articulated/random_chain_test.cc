@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 #include "orthodyn/core/joint_space.h"
@@ -48,6 +49,7 @@ TEST_P(RandomChain, KktAccelerationsMatchTheJointSpaceReference) {
   const int n = GetParam();
   std::mt19937 rng(100 + n);
   const std::vector<std::string> types = {"revolute", "prismatic", "universal", "spherical"};
+  double worst = 0.0;
   for (int trial = 0; trial < 5; ++trial) {
     const auto links = testing::RandomChain(n, types, rng);
     const Model model = testing::BuildChainModel(links, kGravity);
@@ -62,6 +64,7 @@ TEST_P(RandomChain, KktAccelerationsMatchTheJointSpaceReference) {
     const Eigen::VectorXd got = KktAcceleration(model, q, v, tau);
     // Both sides are exact algorithms; the difference is round-off amplified by the conditioning
     // of the joint-space mass matrix, well below 1e-9 for chains of this size.
+    worst = std::max(worst, (got - expected).norm() / expected.norm());
     EXPECT_LE((got - expected).norm(), 1e-9 * expected.norm())
         << "n = " << n << ", trial " << trial << "\n got " << got.transpose() << "\n want "
         << expected.transpose();
@@ -81,6 +84,8 @@ TEST_P(RandomChain, KktAccelerationsMatchTheJointSpaceReference) {
     EXPECT_LE((q_back - q).norm(), 1e-12 * (1.0 + q.norm()));
     EXPECT_LE((v_back - v).norm(), 1e-12 * (1.0 + v.norm()));
   }
+  std::printf("random chains, N = %d: largest relative difference to the reference %.3e\n", n,
+              worst);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, RandomChain, ::testing::Values(1, 2, 5, 20));
