@@ -74,8 +74,9 @@ TEST(JointSpace, NamesABodyThatNoJointPlaces) {
   ModelBuilder builder;
   builder.AddBody(Body("floating", 1.0, Vec3::Zero(), Mat3::Identity()));
   const Model model = std::move(builder).Build();
-  EXPECT_THAT([&] { JointSpace space(model); },
-              ThrowsMessage<ModelError>(HasSubstr("body 'floating' is not the child of any joint")));
+  EXPECT_THAT(
+      [&] { JointSpace space(model); },
+      ThrowsMessage<ModelError>(HasSubstr("body 'floating' is not the child of any joint")));
 }
 
 }  // namespace

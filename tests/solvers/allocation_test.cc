@@ -40,8 +40,8 @@ Model BusyChain() {
   const char* types[] = {"revolute", "universal", "spherical", "prismatic", "revolute"};
   BodyIndex parent = kWorld;
   for (int i = 0; i < 5; ++i) {
-    const BodyIndex body = builder.AddBody(Body("b" + std::to_string(i), 1.0, Vec3(0, 0, -0.2),
-                                                Vec3(0.02, 0.03, 0.01).asDiagonal()));
+    const BodyIndex body = builder.AddBody(
+        Body("b" + std::to_string(i), 1.0, Vec3(0, 0, -0.2), Vec3(0.02, 0.03, 0.01).asDiagonal()));
     JointSpec spec;
     spec.name = "j" + std::to_string(i);
     spec.type = types[i];
@@ -52,8 +52,8 @@ Model BusyChain() {
     const int nq = joint->num_positions();
     const JointIndex j = builder.AddJoint(std::move(joint));
     if (nq == 1) {
-      builder.AddForceElement(std::make_unique<JointSpringDamper>(
-          "d" + std::to_string(i), j, 0.5, 0.1, Eigen::VectorXd::Zero(1)));
+      builder.AddForceElement(std::make_unique<JointSpringDamper>("d" + std::to_string(i), j, 0.5,
+                                                                  0.1, Eigen::VectorXd::Zero(1)));
     }
     parent = body;
   }

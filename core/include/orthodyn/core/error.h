@@ -57,10 +57,11 @@ namespace internal {
 
 }  // namespace orthodyn
 
-/// An internal invariant, armed in every build type: a violation is a bug in orthodyn, not bad input.
-#define ORTHODYN_DEMAND(condition)                                                       \
-  do {                                                                                   \
-    if (!(condition)) {                                                                  \
-      ::orthodyn::internal::DemandFailed(#condition, __FILE__, __LINE__, __func__);     \
-    }                                                                                    \
+/// An internal invariant, armed in every build type: a violation is a bug in orthodyn, not bad
+/// input.
+#define ORTHODYN_DEMAND(condition)                                                  \
+  do {                                                                              \
+    if (!(condition)) {                                                             \
+      ::orthodyn::internal::DemandFailed(#condition, __FILE__, __LINE__, __func__); \
+    }                                                                               \
   } while (false)
