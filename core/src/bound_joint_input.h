@@ -8,13 +8,12 @@
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/joint.h"
 #include "orthodyn/core/state.h"
+#include "orthodyn/core/world.h"
 
 namespace orthodyn::internal {
 
 inline constexpr int kMaxJointBodies = 8;
 inline constexpr int kMaxJointVelocities = 6;
-inline constexpr double kWorldX[kBodyCoords] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-inline constexpr double kWorldXdot[kBodyCoords] = {};
 
 /// nv × 12 nb with fixed upper bounds, so that it lives on the stack.
 using VelocityMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJointVelocities,
@@ -30,9 +29,10 @@ struct BoundInput {
     ORTHODYN_DEMAND(joint.num_bodies() <= kMaxJointBodies);
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
-      x[static_cast<size_t>(k)] = b == kWorld ? kWorldX : state.x.data() + kBodyCoords * b.value();
+      x[static_cast<size_t>(k)] =
+          b == kWorld ? kWorldCoordinates : state.x.data() + kBodyCoords * b.value();
       xdot[static_cast<size_t>(k)] =
-          b == kWorld ? kWorldXdot : state.xdot.data() + kBodyCoords * b.value();
+          b == kWorld ? kWorldVelocity : state.xdot.data() + kBodyCoords * b.value();
     }
     in.t = state.t;
     in.x = x.data();

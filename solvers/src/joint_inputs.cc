@@ -1,22 +1,17 @@
 #include "orthodyn/solvers/joint_inputs.h"
 
 #include "orthodyn/core/model.h"
+#include "orthodyn/core/world.h"
 
 namespace orthodyn {
-namespace {
-// vec([I | 0]) and vec(0): the world's coordinates and velocity.
-constexpr double kWorldX[kBodyCoords] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-constexpr double kWorldXdot[kBodyCoords] = {};
-}  // namespace
-
 JointInputs::JointInputs(const Model& model) : model_(&model) {
   size_t total = 0;
   for (int j = 0; j < model.num_joints(); ++j) {
     offsets_.push_back(total);
     total += static_cast<size_t>(model.joint(JointIndex(j)).num_bodies());
   }
-  x_ptrs_.assign(total, kWorldX);
-  xdot_ptrs_.assign(total, kWorldXdot);
+  x_ptrs_.assign(total, kWorldCoordinates);
+  xdot_ptrs_.assign(total, kWorldVelocity);
   inputs_.resize(static_cast<size_t>(model.num_joints()));
 }
 
@@ -28,8 +23,8 @@ void JointInputs::Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, do
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       const size_t i = off + static_cast<size_t>(k);
       if (b == kWorld) {
-        x_ptrs_[i] = kWorldX;
-        xdot_ptrs_[i] = kWorldXdot;
+        x_ptrs_[i] = kWorldCoordinates;
+        xdot_ptrs_[i] = kWorldVelocity;
       } else {
         x_ptrs_[i] = x.data() + kBodyCoords * b.value();
         xdot_ptrs_[i] = xdot != nullptr ? xdot->data() + kBodyCoords * b.value() : nullptr;
