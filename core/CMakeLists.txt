@@ -6,6 +6,7 @@ target_sources(orthodyn PRIVATE
   src/force_element.cc
   src/invariants.cc
   src/joint.cc
+  src/joint_spec.cc
   src/joint_space.cc
   src/joint_force_elements.cc
   src/math.cc

@@ -4,7 +4,6 @@ target_include_directories(orthodyn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_sources(orthodyn PRIVATE
   src/console_capture.cc
-  src/mimic_joint.cc
   src/robot.cc
   src/urdf_coordinates.cc
   src/urdf_error.cc

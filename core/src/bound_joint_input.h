@@ -37,6 +37,8 @@ struct BoundInput {
     in.t = state.t;
     in.x = x.data();
     in.xdot = xdot.data();
+    in.reference_positions =
+        state.reference_positions.size() != 0 ? state.reference_positions.data() : nullptr;
   }
 };
 

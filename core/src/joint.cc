@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "orthodyn/core/error.h"
@@ -40,7 +41,18 @@ void Joint::AddHessianContraction(const JointInput& in, Eigen::Ref<const Eigen::
 
 void Joint::CalcPositions(const JointInput& in, Eigen::Ref<Eigen::VectorXd> q) const {
   ORTHODYN_DEMAND(q.size() == num_positions());
-  if (num_positions() > 0) DoCalcPositions(in, q);
+  if (num_positions() == 0) return;
+  DoCalcPositions(in, q);
+  if (in.reference_positions == nullptr || position_slot_ < 0) return;
+  const double* reference = in.reference_positions + position_slot_;
+  for (int k = 0; k < num_positions(); ++k) {
+    if (IsAngle(k)) q(k) = UnwrapAngle(q(k), reference[k]);
+  }
+}
+
+double UnwrapAngle(double a, double reference) {
+  constexpr double kTwoPi = 6.283185307179586476925286766559;
+  return a + kTwoPi * std::nearbyint((reference - a) / kTwoPi);
 }
 
 void Joint::CalcVelocityMap(const JointInput& in, Eigen::Ref<Eigen::MatrixXd> V) const {

@@ -86,6 +86,17 @@ void JointSpace::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, St
   if (!q.allFinite() || !v.allFinite()) {
     throw StateError("JointSpace::SetState(): q or v is not finite");
   }
+  // q is the reference of the tree joints' angles, so reading them back gives q itself, turns and
+  // all (the bodies alone fix an angle only modulo 2π).
+  if (state->reference_positions.size() != model.num_joint_positions()) {
+    state->reference_positions = Eigen::VectorXd::Zero(model.num_joint_positions());
+  }
+  for (const JointIndex j : tree_joints_) {
+    const Joint& joint = model.joint(j);
+    if (joint.num_positions() == 0) continue;
+    state->reference_positions.segment(joint.position_slot(), joint.num_positions()) =
+        q.segment(position_offset(j), joint.num_positions());
+  }
   for (const JointIndex j : placement_order_) {
     const Joint& joint = model.joint(j);
     const JointSpec& spec = joint.spec();
@@ -119,6 +130,15 @@ void JointSpace::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, St
     state->X(child).col(3) = a_C;
     state->Xdot(child).leftCols<3>() = Skew(w_C) * R_C;
     state->Xdot(child).col(3) = adot_C;
+  }
+  // Joints that close loops read their positions from the placed bodies.
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joint(JointIndex(j));
+    if (joint.num_positions() == 0 || position_offset(JointIndex(j)) >= 0) continue;
+    const BoundInput bound(joint, *state);
+    JointVector q_loop(joint.num_positions());
+    joint.CalcPositions(bound.in, q_loop);
+    state->reference_positions.segment(joint.position_slot(), joint.num_positions()) = q_loop;
   }
 }
 

@@ -38,7 +38,14 @@ std::optional<BodyIndex> ModelBuilder::FindBody(std::string_view name) const {
   return model_->FindBody(name);
 }
 
+std::optional<JointIndex> ModelBuilder::FindJoint(std::string_view name) const {
+  return model_->FindJoint(name);
+}
+
 int ModelBuilder::num_bodies() const { return model_->num_bodies(); }
+int ModelBuilder::num_joints() const { return model_->num_joints(); }
+const Body& ModelBuilder::body(BodyIndex b) const { return model_->body(b); }
+const Joint& ModelBuilder::joint(JointIndex j) const { return model_->joint(j); }
 
 BodyIndex ModelBuilder::AddBody(Body body) {
   if (model_->FindBody(body.name())) {
@@ -77,6 +84,10 @@ JointIndex ModelBuilder::AddJoint(std::unique_ptr<Joint> joint) {
   model_->joint_by_name_.emplace(joint->name(), model_->num_joints());
   model_->row_offsets_.push_back(model_->num_joint_rows_);
   model_->num_joint_rows_ += joint->num_rows();
+  if (joint->num_positions() > 0) {
+    joint->position_slot_ = model_->num_joint_positions_;
+    model_->num_joint_positions_ += joint->num_positions();
+  }
   model_->joints_.push_back(std::move(joint));
   return JointIndex(model_->num_joints() - 1);
 }

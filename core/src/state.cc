@@ -5,6 +5,7 @@
 
 #include <Eigen/LU>
 
+#include "bound_joint_input.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/math.h"
 #include "orthodyn/core/model.h"
@@ -47,7 +48,23 @@ State::State(int num_bodies)
   for (int b = 0; b < num_bodies; ++b) X(BodyIndex(b)).leftCols<3>().setIdentity();
 }
 
-State::State(const Model& model) : State(model.num_bodies()) {}
+State::State(const Model& model) : State(model.num_bodies()) {
+  reference_positions = Eigen::VectorXd::Zero(model.num_joint_positions());
+}
+
+void UpdateReferencePositions(const Model& model, State* state) {
+  if (state->reference_positions.size() != model.num_joint_positions()) {
+    state->reference_positions = Eigen::VectorXd::Zero(model.num_joint_positions());
+  }
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joint(JointIndex(j));
+    if (joint.num_positions() == 0) continue;
+    const internal::BoundInput bound(joint, *state);
+    internal::JointVector q(joint.num_positions());
+    joint.CalcPositions(bound.in, q);
+    state->reference_positions.segment(joint.position_slot(), joint.num_positions()) = q;
+  }
+}
 
 Vec3 State::AngularVelocityBody(BodyIndex b) const {
   return Vee(R(b).transpose() * Xdot(b).leftCols<3>());
@@ -84,6 +101,16 @@ void CheckState(const Model& model, const State& state) {
     throw StateError(fmt::format(
         "CheckState(): expected x and xdot of size {} (12 per body, {} bodies), got {} and {}", n,
         model.num_bodies(), state.x.size(), state.xdot.size()));
+  }
+  if (state.reference_positions.size() != 0 &&
+      state.reference_positions.size() != model.num_joint_positions()) {
+    throw StateError(fmt::format(
+        "CheckState(): expected reference_positions of size {} (the model's joint positions) or "
+        "empty, got {}",
+        model.num_joint_positions(), state.reference_positions.size()));
+  }
+  if (!state.reference_positions.allFinite()) {
+    throw StateError("CheckState(): reference_positions is not finite");
   }
   if (!std::isfinite(state.t)) throw StateError("CheckState(): time is not finite");
   for (int i = 0; i < model.num_bodies(); ++i) {

@@ -23,7 +23,6 @@
 #include "orthodyn/core/body.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/joint_force_elements.h"
-#include "orthodyn/io/mimic_joint.h"
 #include "orthodyn/io/urdf_error.h"
 #include "orthodyn/joints/registry.h"
 
@@ -884,10 +883,16 @@ class Converter {
       record.offset = mimic.offset;
       record.follower_joint = j.model_joint;
       record.leader_joint = leader.model_joint;
+      JointSpec coupling;
+      coupling.name = name;
+      coupling.type = "coupling";
+      coupling.source = source_;
+      coupling.attributes = {{"follower", j.name},
+                             {"leader", leader.name},
+                             {"ratio", fmt::format("{}", mimic.multiplier)},
+                             {"offset", fmt::format("{}", mimic.offset)}};
       try {
-        record.coupling = builder->AddJoint(std::make_unique<MimicJoint>(
-            name, registry_.Create(j.spec), registry_.Create(leader.spec), mimic.multiplier,
-            mimic.offset, source_));
+        record.coupling = builder->AddJoint(registry_.Create(coupling, *builder));
       } catch (const ModelError& e) {
         Fail(source_, JointLabel(j.name), e.what());
       }

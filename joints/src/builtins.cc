@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "orthodyn/joints/coordinate_coupling.h"
 #include "orthodyn/joints/cylindrical.h"
 #include "orthodyn/joints/distance.h"
 #include "orthodyn/joints/planar.h"
@@ -19,7 +20,7 @@ namespace orthodyn {
 namespace {
 template <typename JointType>
 JointFactory MakeFactory() {
-  return [](const JointSpec& spec) -> std::unique_ptr<Joint> {
+  return [](const JointSpec& spec, const ModelBuilder&) -> std::unique_ptr<Joint> {
     return std::make_unique<JointType>(spec);
   };
 }
@@ -40,6 +41,7 @@ JointRegistry JointRegistry::WithBuiltins() {
   registry.Register("distance", MakeFactory<DistanceJoint>());
   registry.Register("point_on_line", MakeFactory<PointOnLineJoint>());
   registry.Register("point_in_plane", MakeFactory<PointInPlaneJoint>());
+  registry.Register("coupling", JointFactory(&CoordinateCoupling::Create));
   return registry;
 }
 

@@ -99,14 +99,7 @@ FramedJoint::FramedJoint(JointSpec spec, std::string_view type, AxisUse axis_use
   }
 }
 
-std::string FramedJoint::Label() const {
-  const std::string named = fmt::format("joint '{}'", name());
-  const std::string& source = spec().source;
-  if (source.empty()) return named;
-  // A URDF loader writes "robot.urdf: joint 'elbow'" already; do not say it twice.
-  if (source.find(named) != std::string::npos) return source;
-  return fmt::format("{}: {}", source, named);
-}
+std::string FramedJoint::Label() const { return spec().Label(); }
 
 void FramedJoint::ThrowSpecError(const std::string& what) const {
   throw ModelError(fmt::format("{} ({}): {}", Label(), type_, what));

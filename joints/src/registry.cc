@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "orthodyn/core/error.h"
+#include "orthodyn/core/model.h"
 
 namespace orthodyn {
 namespace {
@@ -63,9 +64,25 @@ void JointRegistry::Register(std::string type, JointFactory factory) {
   factories_.emplace(std::move(type), std::move(factory));
 }
 
+void JointRegistry::Register(std::string type, SpecJointFactory factory) {
+  JointFactory adapted;
+  if (factory) {
+    adapted = [factory = std::move(factory)](const JointSpec& spec, const ModelBuilder&) {
+      return factory(spec);
+    };
+  }
+  Register(std::move(type), std::move(adapted));
+}
+
 bool JointRegistry::Contains(const std::string& type) const { return factories_.count(type) != 0; }
 
 std::unique_ptr<Joint> JointRegistry::Create(const JointSpec& spec) const {
+  const ModelBuilder empty;
+  return Create(spec, empty);
+}
+
+std::unique_ptr<Joint> JointRegistry::Create(const JointSpec& spec,
+                                             const ModelBuilder& model) const {
   // Messages start where the spec came from (a file and line), else with this function.
   const std::string where = spec.source.empty() ? "JointRegistry::Create()" : spec.source;
   const auto it = factories_.find(spec.type);
@@ -86,7 +103,7 @@ std::unique_ptr<Joint> JointRegistry::Create(const JointSpec& spec) const {
     if (closest != nullptr) message += fmt::format(" (did you mean '{}'?)", *closest);
     throw ModelError(message);
   }
-  std::unique_ptr<Joint> joint = it->second(spec);
+  std::unique_ptr<Joint> joint = it->second(spec, model);
   if (joint == nullptr) {
     throw std::logic_error(
         fmt::format("{}: joint '{}': the factory of joint type '{}' returned null", where,

@@ -38,7 +38,7 @@ void CalcGamma(const Model& model, const State& state, Workspace* ws) {
 void CalcForwardDynamics(const Model& model, const State& state, Workspace* ws,
                          const Eigen::VectorXd* extra_force) {
   ws->CheckBelongsTo(model);
-  ws->inputs.Bind(state.x, &state.xdot, state.t);
+  ws->inputs.Bind(state.x, &state.xdot, state.t, &state.reference_positions);
   CalcGeneralizedForces(model, state, ws->f);
   if (extra_force != nullptr) ws->f += *extra_force;
   ws->kkt.Factorize(state.x, ws->inputs, state.t);

@@ -15,7 +15,12 @@ JointInputs::JointInputs(const Model& model) : model_(&model) {
   inputs_.resize(static_cast<size_t>(model.num_joints()));
 }
 
-void JointInputs::Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, double t) {
+void JointInputs::Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, double t,
+                       const Eigen::VectorXd* reference_positions) {
+  const double* reference =
+      reference_positions != nullptr && reference_positions->size() == model_->num_joint_positions()
+          ? reference_positions->data()
+          : nullptr;
   for (int j = 0; j < model_->num_joints(); ++j) {
     const Joint& joint = model_->joint(JointIndex(j));
     const size_t off = offsets_[static_cast<size_t>(j)];
@@ -34,6 +39,7 @@ void JointInputs::Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, do
     in.t = t;
     in.x = x_ptrs_.data() + off;
     in.xdot = xdot != nullptr ? xdot_ptrs_.data() + off : nullptr;
+    in.reference_positions = reference;
   }
 }
 

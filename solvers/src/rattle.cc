@@ -45,7 +45,7 @@ void Rattle::Restart() {
 }
 
 void Rattle::FactorAt(const State& state) {
-  ws_.inputs.Bind(state.x, nullptr, state.t);
+  ws_.inputs.Bind(state.x, nullptr, state.t, &state.reference_positions);
   ws_.kkt.Factorize(state.x, ws_.inputs, state.t);
   ws_.x_factored = state.x;
 }
@@ -90,7 +90,7 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   const double t = state->t;
   // First half kick and drift. Start from u = ẋ + h/2 ẍ, the solution of the KKT system at x_n
   // with right-hand side (M ẋ + h/2 f, h/2 γ); Newton corrections (0, −Φ/h) keep its first block.
-  ws.inputs.Bind(state->x, &state->xdot, t);
+  ws.inputs.Bind(state->x, &state->xdot, t, &state->reference_positions);
   CalcGeneralizedForces(model, *state, ws.f);
   if (extra_force != nullptr) ws.f += *extra_force;
   MultiplyMassMatrix(model, state->xdot, ws.rhs);
@@ -107,7 +107,7 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   for (;;) {
     ws.x_trial = state->x;
     ws.x_trial.noalias() += h * ws.u;
-    ws.inputs.Bind(ws.x_trial, nullptr, t + h);
+    ws.inputs.Bind(ws.x_trial, nullptr, t + h, &state->reference_positions);
     CalcOrthonormalityResiduals(ws.x_trial, ws.phi_orth);
     CalcJointResiduals(model, ws.inputs, ws.phi_joint);
     // Orthonormality rows are dimensionless; joint rows are lengths whose round-off grows with the
@@ -143,6 +143,8 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   // order without making the kick implicit.
   state->x.swap(ws.x_trial);
   state->t = t + h;
+  // No angle moves by π in one step that Newton converged on, so the new reference is unambiguous.
+  if (model.num_joint_positions() > 0) UpdateReferencePositions(model, state);
   if (velocity_dependent_forces_) {
     ws.du = state->xdot;  // ẋ_n
     state->xdot = 2.0 * ws.u - ws.du;
@@ -150,7 +152,7 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
     state->xdot = ws.u;
   }
   FactorAt(*state);
-  ws.inputs.Bind(state->x, &state->xdot, state->t);
+  ws.inputs.Bind(state->x, &state->xdot, state->t, &state->reference_positions);
   CalcGeneralizedForces(model, *state, ws.f);
   if (extra_force != nullptr) ws.f += *extra_force;
   MultiplyMassMatrix(model, ws.u, ws.rhs);

@@ -4,4 +4,5 @@ orthodyn_add_test(articulated_test SOURCES
   pendulum_test.cc
   joint_reactions_test.cc
   joint_force_elements_test.cc
+  continuous_angles_test.cc
   ${PROJECT_SOURCE_DIR}/tests/testing/joint_space_reference.cc)

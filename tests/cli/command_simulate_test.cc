@@ -96,6 +96,21 @@ TEST(CliSimulate, OutHasAHeaderAndOneRowPerStepPlusTheStart) {
   std::filesystem::remove(out);
 }
 
+// The UR5's shoulder turns ±2π: q0 = 4 rad is written as 4, not as 4 − 2π (angles are continuous,
+// not read back into (−π, π]).
+TEST(CliSimulate, AnAngleBeyondPiIsWrittenAsGiven) {
+  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  const std::filesystem::path out = TempPath(".csv");
+  const Result r = RunCli({"simulate", (kRobots / "ur5_robot.urdf").string(), "--duration", "0.01",
+                           "--q0", "4 0 0 0 0 0", "--out", out.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::vector<std::string> lines = ReadLines(out);
+  ASSERT_GE(lines.size(), 3u);
+  EXPECT_NEAR(Row(lines[1])[1], 4.0, 1e-14) << lines[1];
+  EXPECT_NEAR(Row(lines.back())[1], 4.0, 1e-3) << lines.back();
+  std::filesystem::remove(out);
+}
+
 TEST(CliSimulate, ARemainderEndsTheRunAtTheDuration) {
   ORTHODYN_SKIP_WITHOUT_ROBOTS();
   const std::filesystem::path out = TempPath(".csv");

@@ -1,8 +1,6 @@
-// MimicJoint (io/include/orthodyn/io/mimic_joint.h): the coupling row q_f − m q_l − o, its
+// URDF <mimic> as a CoordinateCoupling (joints/coordinate_coupling.h): the row q_f − m q_l − o, its
 // Jacobian and γ from the joints' velocity maps, and the dynamics of coupled URDFs against the
 // reference's reduced dynamics (v = C w).
-
-#include "orthodyn/io/mimic_joint.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,9 +13,11 @@
 #include "io/urdf_reference.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/joint_space.h"
+#include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
 #include "orthodyn/io/urdf_coordinates.h"
 #include "orthodyn/io/urdf_loader.h"
+#include "orthodyn/joints/coordinate_coupling.h"
 #include "orthodyn/joints/registry.h"
 #include "orthodyn/solvers/joint_inputs.h"
 
@@ -61,16 +61,18 @@ const char* kMimics = R"(
     <mimic joint="s1"/></joint>
 </robot>)";
 
-TEST(MimicJoint, BodiesAreTheUnionOfTheTwoJoints) {
+TEST(UrdfMimic, BodiesAreTheUnionOfTheTwoJoints) {
   const UrdfModel robot = LoadUrdfString(kMimics, Registry(), {}, "mimics.urdf");
   ASSERT_EQ(robot.mimics.size(), 2u);
-  const auto& m1 = dynamic_cast<const MimicJoint&>(robot.model.joint(robot.mimics[0].coupling));
-  const auto& m2 = dynamic_cast<const MimicJoint&>(robot.model.joint(robot.mimics[1].coupling));
+  const auto& m1 =
+      dynamic_cast<const CoordinateCoupling&>(robot.model.joint(robot.mimics[0].coupling));
+  const auto& m2 =
+      dynamic_cast<const CoordinateCoupling&>(robot.model.joint(robot.mimics[1].coupling));
   EXPECT_EQ(m1.name(), "j3.mimic");
   EXPECT_EQ(m1.num_bodies(), 4);  // world, c (follower), a, b (leader)
   EXPECT_EQ(m1.bodies()[0], kWorld);
   EXPECT_EQ(m2.num_bodies(), 3);  // b, e (follower), d (leader)
-  EXPECT_DOUBLE_EQ(m1.multiplier(), -1.5);
+  EXPECT_DOUBLE_EQ(m1.ratio(), -1.5);
   EXPECT_DOUBLE_EQ(m1.offset(), 0.2);
   EXPECT_EQ(m1.follower().name(), "j3");
   EXPECT_EQ(m1.leader().name(), "j2");
@@ -81,7 +83,7 @@ TEST(MimicJoint, BodiesAreTheUnionOfTheTwoJoints) {
 
 // At states that satisfy the joints but not the coupling: Φ = q_f − m q_l − o, G ẋ = v_f − m v_l,
 // and along a trajectory with constant joint velocities, G ẍ = γ (ẍ by central differences).
-TEST(MimicJoint, ResidualJacobianAndGammaOffTheCoupling) {
+TEST(UrdfMimic, ResidualJacobianAndGammaOffTheCoupling) {
   const UrdfModel robot = LoadUrdfString(kMimics, Registry(), {}, "mimics.urdf");
   const JointSpace space(robot.model);
   const JointIndex coupling_index = robot.mimics[0].coupling;
@@ -152,7 +154,7 @@ TEST(MimicJoint, ResidualJacobianAndGammaOffTheCoupling) {
   }
 }
 
-TEST(MimicJoint, CoupledDynamicsMatchTheReducedReference) {
+TEST(UrdfMimic, CoupledDynamicsMatchTheReducedReference) {
   UrdfOptions options;
   options.gravity = Vec3(0.3, -0.2, -9.81);  // sideways too, so that no term cancels by symmetry
   const UrdfModel robot = LoadUrdfString(kMimics, Registry(), options, "mimics.urdf");
@@ -162,26 +164,68 @@ TEST(MimicJoint, CoupledDynamicsMatchTheReducedReference) {
   std::cout << "  mimics: largest relative error of v-dot " << c.worst_vdot << "\n";
 }
 
-TEST(MimicJoint, RejectsWhatItCannotCouple) {
+TEST(CoordinateCoupling, RejectsWhatItCannotCouple) {
+  ModelBuilder builder;
+  const Mat3 J = Vec3(0.1, 0.2, 0.3).asDiagonal();
+  const BodyIndex a = builder.AddBody(Body("a", 1.0, Vec3::Zero(), J));
+  const BodyIndex b = builder.AddBody(Body("b", 1.0, Vec3::Zero(), J));
   JointSpec hinge;
   hinge.name = "h";
   hinge.type = "revolute";
-  hinge.bodies = {kWorld, BodyIndex(0)};
-  JointSpec other = hinge;
-  other.name = "k";
-  other.bodies = {kWorld, BodyIndex(1)};
-  JointSpec cross = hinge;
-  cross.name = "u";
-  cross.type = "universal";
+  hinge.bodies = {kWorld, a};
+  builder.AddJoint(Registry().Create(hinge));
+  JointSpec ball = hinge;
+  ball.name = "ball";
+  ball.type = "spherical";
+  ball.bodies = {kWorld, b};
+  builder.AddJoint(Registry().Create(ball));
+  auto coupling = [&](std::map<std::string, std::string> attributes) {
+    JointSpec spec;
+    spec.name = "m";
+    spec.type = "coupling";
+    spec.source = "x.urdf:7";
+    spec.attributes = std::move(attributes);
+    return Registry().Create(spec, builder);
+  };
   EXPECT_THAT(
-      [&] { MimicJoint("m", Registry().Create(cross), Registry().Create(hinge), 1, 0, "x.urdf"); },
-      ThrowsMessage<ModelError>(HasSubstr("x.urdf: joint 'm': the follower joint 'u'")));
-  EXPECT_THAT([&] { MimicJoint("m", Registry().Create(hinge), Registry().Create(hinge), 1, 0); },
-              ThrowsMessage<ModelError>(HasSubstr("cannot mimic itself")));
-  EXPECT_THAT([&] { MimicJoint("m", Registry().Create(hinge), Registry().Create(other), NAN, 0); },
-              ThrowsMessage<ModelError>(HasSubstr("must be finite")));
-  EXPECT_THAT([&] { MimicJoint("m", nullptr, Registry().Create(other), 1, 0); },
-              ThrowsMessage<ModelError>(HasSubstr("is null")));
+      [&] {
+        coupling({{"follower", "ball"}, {"leader", "h"}});
+      },
+      ThrowsMessage<ModelError>(
+          HasSubstr("x.urdf:7: joint 'm': the follower joint 'ball' (spherical): its "
+                    "velocities are not the rates of its positions")));
+  EXPECT_THAT(
+      [&] {
+        coupling({{"follower", "h"}, {"leader", "h"}});
+      },
+      ThrowsMessage<ModelError>(HasSubstr("couples coordinate 0 of joint 'h' to itself")));
+  EXPECT_THAT(
+      [&] {
+        coupling({{"follower", "h"}, {"leader", "nope"}});
+      },
+      ThrowsMessage<ModelError>(
+          HasSubstr("x.urdf:7: joint 'm': leader 'nope' is not a joint of the model")));
+  EXPECT_THAT(
+      [&] {
+        coupling({{"follower", "h"}});
+      },
+      ThrowsMessage<ModelError>(HasSubstr("missing attribute 'leader'")));
+  EXPECT_THAT(
+      [&] {
+        coupling({{"follower", "h"}, {"leader", "ball"}, {"ratio", "1.5x"}});
+      },
+      ThrowsMessage<ModelError>(
+          HasSubstr("x.urdf:7: joint 'm': attribute 'ratio' = '1.5x': not a number")));
+  EXPECT_THAT(
+      [&] {
+        coupling({{"follower", "h"}, {"leader", "ball"}, {"offset", "nan"}});
+      },
+      ThrowsMessage<ModelError>(HasSubstr("attribute 'offset' = 'nan': not finite")));
+  EXPECT_THAT(
+      [&] {
+        coupling({{"follower", "h"}, {"leader", "h"}, {"leader_coordinate", "1"}});
+      },
+      ThrowsMessage<ModelError>(HasSubstr("has 1 positions; coordinate 1 does not exist")));
 }
 
 }  // namespace

@@ -657,7 +657,7 @@ TEST(UrdfRobots, WhatIsReported) {
   EXPECT_EQ(panda.mimics[0].follower, "panda_finger_joint2");
   EXPECT_EQ(panda.mimics[0].leader, "panda_finger_joint1");
   EXPECT_EQ(panda.mimics[0].multiplier, 1.0);
-  EXPECT_EQ(panda.model.joint(panda.mimics[0].coupling).type_name(), "orthodyn.mimic");
+  EXPECT_EQ(panda.model.joint(panda.mimics[0].coupling).type_name(), "coupling");
   EXPECT_EQ(panda.joint_names.size(), 8u);  // 7 arm joints + the leading finger
   for (const char* legged : {"solo12.urdf", "anymal.urdf"}) {
     UrdfOptions floating;

@@ -39,7 +39,7 @@ class DummyJoint final : public Joint {
   }
 };
 
-JointFactory DummyFactory() {
+SpecJointFactory DummyFactory() {
   return [](const JointSpec& spec) { return std::make_unique<DummyJoint>(spec); };
 }
 
@@ -89,6 +89,8 @@ TEST(JointRegistry, RejectsAnEmptyFactory) {
   EXPECT_THAT([&] { registry.Register("dummy", JointFactory()); },
               ThrowsMessage<std::invalid_argument>(
                   AllOf(HasSubstr("'dummy'"), HasSubstr("factory is empty"))));
+  EXPECT_THAT([&] { registry.Register("dummy", SpecJointFactory()); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("factory is empty")));
   EXPECT_FALSE(registry.Contains("dummy"));
 }
 

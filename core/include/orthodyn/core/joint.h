@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "orthodyn/core/joint_spec.h"
 #include "orthodyn/core/types.h"
 #include "orthodyn/export.h"
 
@@ -19,25 +20,14 @@ struct JointInput {
   const double* const* x = nullptr;
   /// xdot[k]: vec(Ẋ_k); null during the position stage.
   const double* const* xdot = nullptr;
+  /// The model's joint positions at the last step (State::reference_positions, indexed by
+  /// Joint::position_slot()), or null. The bodies fix an angle only modulo 2π; CalcPositions
+  /// returns the value nearest this reference, so that angles stay continuous over any number of
+  /// turns. Couplings read other joints' positions through the same array.
+  const double* reference_positions = nullptr;
 
   Eigen::Map<const Mat34> X(int k) const { return Eigen::Map<const Mat34>(x[k]); }
   Eigen::Map<const Mat34> Xdot(int k) const { return Eigen::Map<const Mat34>(xdot[k]); }
-};
-
-/// Everything a factory needs to build one joint, whatever its type. `name` and `source` appear in
-/// every message about the joint.
-struct JointSpec {
-  std::string name;                ///< "elbow"
-  std::string type;                ///< registry key: "spherical", "acme.gear"
-  std::vector<BodyIndex> bodies;   ///< parent first, then child; kWorld allowed
-  Mat34 X_PJ = Mat34::Identity();  ///< joint frame J on the parent: [R_PJ | p_PoJo_P]
-  Mat34 X_CJ = Mat34::Identity();  ///< joint frame J on the child
-  Vec3 axis = Vec3::UnitZ();       ///< in J, unit length
-  std::map<std::string, std::string> attributes;  ///< plugin parameters, as written
-  std::string source;  ///< "robot.urdf: joint 'elbow'", or empty for code
-  /// Recorded for later use by limit elements, not enforced (one entry per joint velocity, or
-  /// empty): position limits, effort and velocity limits as URDF gives them.
-  std::vector<double> lower, upper, effort_limit, velocity_limit;
 };
 
 /// The extension point: a joint adds num_rows() algebraic constraints Φ(x, t) = 0 on the
@@ -115,11 +105,22 @@ class ORTHODYN_EXPORT Joint {
   ///@{
   virtual int num_positions() const { return 0; }
   virtual int num_velocities() const { return 0; }
+  /// True when position k is an angle that the bodies determine only modulo 2π (a revolute's q, a
+  /// planar joint's q3). CalcPositions unwraps such a position to the value nearest the reference
+  /// (JointInput::reference_positions), so it is continuous over turns.
+  virtual bool IsAngle(int /*k*/) const { return false; }
+  /// True when v = q̇ (revolute, prismatic, universal, ...); a spherical joint's v is an angular
+  /// velocity, not the rate of its rotation vector. Couplings need it.
+  virtual bool velocities_are_position_rates() const { return num_positions() == num_velocities(); }
+  /// This joint's first entry in the model's array of joint positions (State::reference_positions),
+  /// assigned by ModelBuilder::AddJoint; −1 before, or for a joint without positions.
+  int position_slot() const { return position_slot_; }
   /// True when the joint places its child from its parent through CalcRelativePose and
   /// CalcRelativeVelocity, so that it can be a joint of the tree (the weld has no coordinates but
   /// does). Other joints close loops or couple coordinates.
   virtual bool defines_relative_pose() const { return num_velocities() > 0; }
-  /// q read from the bodies' configurations, size nq.
+  /// q read from the bodies' configurations, size nq; angles unwrapped to the value nearest
+  /// in.reference_positions when that is set (and the joint belongs to a model).
   void CalcPositions(const JointInput& in, Eigen::Ref<Eigen::VectorXd> q) const;
   /// V = ∂v/∂ẋ, nv × (12·nb), at in.x. Its transpose maps a joint effort τ (nv) to the generalized
   /// forces Vᵀτ on the bodies (same power τᵀv on every admissible motion).
@@ -157,7 +158,15 @@ class ORTHODYN_EXPORT Joint {
                                       Vec3* pdot_rel) const;
 
  private:
+  friend class ModelBuilder;  // assigns position_slot_
+
   JointSpec spec_;
+  int position_slot_ = -1;
 };
+
+/// The angle a + 2π k nearest the reference r (k an integer): how a joint angle read from the
+/// bodies, which fix it only modulo 2π, is made continuous. Exact while the angle moved by less
+/// than π since the reference was taken.
+ORTHODYN_EXPORT double UnwrapAngle(double a, double reference);
 
 }  // namespace orthodyn

@@ -31,6 +31,9 @@ class ORTHODYN_EXPORT Model {
   int num_joint_rows() const { return num_joint_rows_; }
   const Body& body(BodyIndex b) const { return bodies_[static_cast<size_t>(b.value())]; }
   const Joint& joint(JointIndex j) const { return *joints_[static_cast<size_t>(j.value())]; }
+  /// Σ num_positions() over all joints: the size of State::reference_positions. Joint j's
+  /// positions start at joint(j).position_slot().
+  int num_joint_positions() const { return num_joint_positions_; }
   /// First row of joint j among the joint rows.
   int joint_row_offset(JointIndex j) const { return row_offsets_[static_cast<size_t>(j.value())]; }
   const std::vector<std::unique_ptr<ForceElement>>& force_elements() const { return forces_; }
@@ -52,6 +55,7 @@ class ORTHODYN_EXPORT Model {
   std::vector<std::unique_ptr<Joint>> joints_;
   std::vector<int> row_offsets_;
   int num_joint_rows_ = 0;
+  int num_joint_positions_ = 0;
   std::vector<std::unique_ptr<ForceElement>> forces_;
   Vec3 gravity_ = Vec3::Zero();
   std::vector<std::string> warnings_;
@@ -81,8 +85,16 @@ class ORTHODYN_EXPORT ModelBuilder {
   /// Adds a Gravity element unless g is zero (then no gravity pass runs at all).
   /// @throws ModelError if g is not finite.
   void SetGravity(const Vec3& g);
+  /// @name What a joint factory may look up while the model is being built
+  ///@{
   std::optional<BodyIndex> FindBody(std::string_view name) const;
+  std::optional<JointIndex> FindJoint(std::string_view name) const;
   int num_bodies() const;
+  int num_joints() const;
+  /// @pre b and j index a body / joint added so far.
+  const Body& body(BodyIndex b) const;
+  const Joint& joint(JointIndex j) const;
+  ///@}
 
   /// @throws ModelError for an empty model.
   Model Build() &&;

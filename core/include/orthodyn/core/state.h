@@ -30,6 +30,12 @@ struct ORTHODYN_EXPORT State {
   double t = 0.0;
   Eigen::VectorXd x;
   Eigen::VectorXd xdot;
+  /// Every joint's positions at the last step (Model::num_joint_positions() entries, joint j's from
+  /// Joint::position_slot()), or empty. The bodies fix a joint angle only modulo 2π; reading it
+  /// nearest this reference keeps it continuous over turns. JointSpace::SetState sets it, the
+  /// integrators update it after every step (UpdateReferencePositions), and a State built from a
+  /// Model starts it at zero.
+  Eigen::VectorXd reference_positions;
 
   int num_bodies() const { return static_cast<int>(x.size() / kBodyCoords); }
   Eigen::Map<Mat34> X(BodyIndex b) { return Eigen::Map<Mat34>(x.data() + kBodyCoords * b.value()); }
@@ -55,6 +61,11 @@ struct ORTHODYN_EXPORT State {
   void SetBody(BodyIndex b, const Mat3& R, const Vec3& a, const Vec3& omega, const Vec3& v,
                VelocityFrame frame = VelocityFrame::kWorldAxes);
 };
+
+/// Reads every joint's positions from the bodies, each angle nearest its previous reference, into
+/// state->reference_positions (sized to the model if it is empty). Integrators call it after each
+/// step, when no angle can have moved by π since the last reference.
+ORTHODYN_EXPORT void UpdateReferencePositions(const Model& model, State* state);
 
 /// Checks that a state fits a model and can be simulated: sizes, finite numbers, every R a proper
 /// rotation, every Ṙ tangent (RᵀṘ skew).

@@ -47,7 +47,8 @@ struct UrdfMimic {
   std::string follower, leader;
   double multiplier = 1.0, offset = 0.0;
   JointIndex follower_joint, leader_joint;  ///< the two model joints
-  /// The MimicJoint (orthodyn/io/mimic_joint.h) that imposes the coupling as a constraint row.
+  /// The CoordinateCoupling (orthodyn/joints/coordinate_coupling.h, registry type "coupling")
+  /// that imposes it as a constraint row.
   JointIndex coupling;
 };
 
@@ -88,9 +89,9 @@ struct UrdfMimic {
 /// tree joint, so it does not apply to such a model (its constructor throws ModelError naming the
 /// body); place free bodies with State::SetBody. has_joint_space() tells which case applies.
 ///
-/// Mimic. Each <mimic> is recorded in `mimics` and imposed by a MimicJoint, a one-row constraint
-/// q_f − m q_l − o = 0 on the (3 or 4) bodies of the two joints, so the follower moves with its
-/// leader. Followers stay tree joints of the model (they place their bodies); UrdfJointMap
+/// Mimic. Each <mimic> is recorded in `mimics` and imposed by a "coupling" joint, a one-row
+/// constraint q_f − m q_l − o = 0 on the (3 or 4) bodies of the two joints, so the follower moves
+/// with its leader. Followers stay tree joints of the model (they place their bodies); UrdfJointMap
 /// computes their coordinates from the leaders'.
 struct ORTHODYN_EXPORT UrdfInfo {
   std::string robot_name;  ///< <robot name>

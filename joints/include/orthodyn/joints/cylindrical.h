@@ -15,14 +15,16 @@ namespace orthodyn {
 /// Rows 0–1 see only rotations and are independent for every angle (see RevoluteJoint); rows 2–3
 /// see a child translation along e1 and e2: the four are independent everywhere on the joint.
 ///
-/// Coordinates (convention table): R_rel = Rot(u, q1), p_rel = q2 u; q1 = the angle in (−π, π],
-/// q2 = uᵀ p_rel; v = q̇ = (uᵀ ω_rel, uᵀ ṗ_rel).
+/// Coordinates (convention table): R_rel = Rot(u, q1), p_rel = q2 u; q1 = the angle (continuous
+/// over turns), q2 = uᵀ p_rel; v = q̇ = (uᵀ ω_rel, uᵀ ṗ_rel).
 class ORTHODYN_EXPORT CylindricalJoint final : public FramedJoint {
  public:
   /// @throws ModelError naming the joint for a malformed spec or a zero axis (see FramedJoint).
   explicit CylindricalJoint(JointSpec spec);
   std::string_view type_name() const override { return "cylindrical"; }
   int num_positions() const override { return 2; }
+  /// q1 is the angle about the axis; q2 the slide along it.
+  bool IsAngle(int k) const override { return k == 0; }
   int num_velocities() const override { return 2; }
 
  private:

@@ -16,14 +16,16 @@ namespace orthodyn {
 /// child translation (along u).
 ///
 /// Coordinates (convention table): R_rel = Rot(u, q3), p_rel = q1 e1 + q2 e2 with exactly the
-/// (e1, e2) above; q = (e1ᵀ p_rel, e2ᵀ p_rel, angle in (−π, π]); v = q̇ = (e1ᵀ ṗ_rel, e2ᵀ ṗ_rel,
-/// uᵀ ω_rel).
+/// (e1, e2) above; q = (e1ᵀ p_rel, e2ᵀ p_rel, angle, continuous over turns); v = q̇ = (e1ᵀ ṗ_rel,
+/// e2ᵀ ṗ_rel, uᵀ ω_rel).
 class ORTHODYN_EXPORT PlanarJoint final : public FramedJoint {
  public:
   /// @throws ModelError naming the joint for a malformed spec or a zero axis (see FramedJoint).
   explicit PlanarJoint(JointSpec spec);
   std::string_view type_name() const override { return "planar"; }
   int num_positions() const override { return 3; }
+  /// q3 is the angle about the normal; q1, q2 slide in the plane.
+  bool IsAngle(int k) const override { return k == 2; }
   int num_velocities() const override { return 3; }
   /// The in-plane basis (e1, e2) of the convention table, in J coordinates.
   const Vec3& e1() const { return e1_; }

@@ -35,7 +35,7 @@
 /// Joint's virtual table (a virtual function added, removed, reordered or re-typed), the layout of
 /// JointInput or the layout of JointSpec changes — anything that makes a plugin compiled against
 /// the old headers misbehave against the new library. Starts at 1.
-#define ORTHODYN_PLUGIN_ABI_VERSION 1
+#define ORTHODYN_PLUGIN_ABI_VERSION 2
 
 /// The name of the one symbol a plugin exports (for dlsym and messages).
 #define ORTHODYN_PLUGIN_ENTRY_POINT_NAME "orthodyn_register_joints"

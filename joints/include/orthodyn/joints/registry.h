@@ -12,7 +12,14 @@
 
 namespace orthodyn {
 
-using JointFactory = std::function<std::unique_ptr<Joint>(const JointSpec&)>;
+class ModelBuilder;
+
+/// Builds a joint from its spec. `model` is the model being built (the bodies and joints added so
+/// far), so that a joint can look others up by name: a coupling finds the joints it couples.
+using JointFactory =
+    std::function<std::unique_ptr<Joint>(const JointSpec& spec, const ModelBuilder& model)>;
+/// A factory that needs nothing but the spec (most joints).
+using SpecJointFactory = std::function<std::unique_ptr<Joint>(const JointSpec& spec)>;
 
 /// Maps joint type names to factories. An object, not a global: tests and programs build the
 /// registries they need. The built-in joints register exactly as user plugins do.
@@ -20,7 +27,7 @@ using JointFactory = std::function<std::unique_ptr<Joint>(const JointSpec&)>;
 /// @code
 ///   JointRegistry registry = JointRegistry::WithBuiltins();
 ///   registry.LoadPlugin("./libacme_gear.so");
-///   std::unique_ptr<Joint> j = registry.Create(spec);   // spec.type = "acme.gear"
+///   builder.AddJoint(registry.Create(spec, builder));   // spec.type = "acme.gear"
 /// @endcode
 class ORTHODYN_EXPORT JointRegistry {
  public:
@@ -30,18 +37,21 @@ class ORTHODYN_EXPORT JointRegistry {
   JointRegistry& operator=(JointRegistry&&) noexcept;
 
   /// revolute, continuous (revolute without limits), prismatic, spherical, universal, cylindrical,
-  /// planar, weld (alias fixed), distance, point_on_line, point_in_plane.
+  /// planar, weld (alias fixed), distance, point_on_line, point_in_plane, coupling.
   static JointRegistry WithBuiltins();
 
   /// @throws std::invalid_argument if `type` is empty or already registered, if `factory` is
   ///   empty, or, for a type registered by a plugin, has no vendor prefix ("acme.gear"), which
   ///   keeps plain names free for built-ins.
   void Register(std::string type, JointFactory factory);
+  void Register(std::string type, SpecJointFactory factory);
   bool Contains(const std::string& type) const;
 
   /// @throws ModelError naming spec.source and spec.name for an unknown type, listing the
   ///   registered ones (and the closest one, for a near miss); whatever the factory throws for a
   ///   bad spec; std::logic_error if the factory returns null.
+  std::unique_ptr<Joint> Create(const JointSpec& spec, const ModelBuilder& model) const;
+  /// The same against an empty model: for joints that look nothing up.
   std::unique_ptr<Joint> Create(const JointSpec& spec) const;
 
   /// Loads a plugin: dlopen(path, RTLD_NOW | RTLD_LOCAL), looks up the entry point

@@ -16,8 +16,8 @@ namespace orthodyn {
 /// a small rotation δθ of the child changes row k by δθ · ((R_Jc eₖ) × (R_Jp u)), and since R_Jc
 /// e1, R_Jc e2 stay an orthonormal pair ⊥ R_Jp u, these two directions are orthonormal for every q.
 ///
-/// Coordinates (convention table, core/joint.h): R_rel = Rot(u, q), p_rel = 0; q = the angle in
-/// (−π, π] (CalcRotationAngle); v = q̇ = uᵀ ω_rel.
+/// Coordinates (convention table, core/joint.h): R_rel = Rot(u, q), p_rel = 0; q = the angle
+/// (CalcRotationAngle, continuous over turns through Joint::CalcPositions); v = q̇ = uᵀ ω_rel.
 class ORTHODYN_EXPORT RevoluteJoint final : public FramedJoint {
  public:
   /// @throws ModelError naming the joint for a malformed spec or a zero axis (see FramedJoint).
@@ -25,6 +25,8 @@ class ORTHODYN_EXPORT RevoluteJoint final : public FramedJoint {
   /// "continuous" when the spec's type is "continuous", else "revolute".
   std::string_view type_name() const override;
   int num_positions() const override { return 1; }
+  /// q is the angle about the axis.
+  bool IsAngle(int) const override { return true; }
   int num_velocities() const override { return 1; }
 
  private:

@@ -21,6 +21,8 @@ class ORTHODYN_EXPORT SphericalJoint final : public FramedJoint {
   explicit SphericalJoint(JointSpec spec);
   std::string_view type_name() const override { return "spherical"; }
   int num_positions() const override { return 3; }
+  /// v is the relative angular velocity, not the rate of the rotation vector q.
+  bool velocities_are_position_rates() const override { return false; }
   int num_velocities() const override { return 3; }
 
  private:

@@ -15,8 +15,11 @@ class Model;
 class ORTHODYN_EXPORT JointInputs {
  public:
   explicit JointInputs(const Model& model);
-  /// @pre x (and xdot, unless null) outlive every use of input().
-  void Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, double t);
+  /// @pre x (and xdot and reference_positions, unless null) outlive every use of input().
+  /// reference_positions: State::reference_positions, so that joints read continuous angles
+  /// (null or empty: angles in their charts).
+  void Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, double t,
+            const Eigen::VectorXd* reference_positions = nullptr);
   const JointInput& input(int joint) const { return inputs_[static_cast<size_t>(joint)]; }
 
  private:
