@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -13,6 +14,7 @@
 namespace orthodyn {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
@@ -62,21 +64,6 @@ TEST(Body, TangentInertiaIsTheSpatialInertiaAboutTheFrameOrigin) {
   }
 }
 
-TEST(Body, UrdfInertialRotatesTheInertiaIntoBodyAxes) {
-  UrdfInertial in;
-  in.mass = 2.0;
-  in.xyz = Vec3(0.1, 0.2, 0.3);
-  in.rpy = Vec3(0.0, 0.0, M_PI / 2);  // inertial x along body y
-  in.ixx = 1.0;
-  in.iyy = 2.0;
-  in.izz = 2.5;
-  const Body body = Body::FromUrdfInertial("link", in);
-  EXPECT_NEAR(body.inertia_G()(0, 0), 2.0, 1e-15);
-  EXPECT_NEAR(body.inertia_G()(1, 1), 1.0, 1e-15);
-  EXPECT_NEAR(body.inertia_G()(2, 2), 2.5, 1e-15);
-  EXPECT_EQ(body.com(), in.xyz);
-}
-
 TEST(Body, RejectsNonPositiveMass) {
   const Mat3 J = Mat3::Identity();
   EXPECT_THAT([&] { Body("arm", 0.0, Vec3::Zero(), J); },
@@ -110,6 +97,64 @@ TEST(Body, RejectsNegativePrincipalMoment) {
   EXPECT_THAT([&] { Body("rod", 1.0, Vec3::Zero(), Vec3(-0.1, 1.0, 1.0).asDiagonal()); },
               ThrowsMessage<ModelError>(HasSubstr(
                   "body 'rod': inertia has a negative principal moment (principal moments -0.1")));
+}
+
+// kInertiaRoundOff is 16 ε relative to max |λ| (body.cc): far below it is round-off, far above a
+// real violation.
+TEST(Body, NegativeMomentWithinRoundOffCountsAsZero) {
+  const Body rod("rod", 1.0, Vec3::Zero(), Vec3(-1e-30, 1.0, 1.0).asDiagonal());
+  EXPECT_EQ(rod.principal_moments()(0), -1e-30);  // reported as computed
+  ASSERT_EQ(rod.warnings().size(), 1u);
+  EXPECT_THAT(rod.warnings()[0], HasSubstr("body 'rod': zero principal moment"));
+  EXPECT_FALSE(rod.has_definite_tangent_inertia());
+  // 1e-13 relative is ≈ 30 times the tolerance: in the data, not in the arithmetic
+  EXPECT_THAT([&] { Body("rod", 1.0, Vec3::Zero(), Vec3(-1e-13, 1.0, 1.0).asDiagonal()); },
+              ThrowsMessage<ModelError>(HasSubstr("negative principal moment")));
+}
+
+// A rod's inertia written in rotated axes: the rotation's rounding leaves a principal moment of
+// O(ε) of either sign where the rod has none, which must count as zero, never as negative.
+TEST(Body, RotatedRodIsARodWhateverTheRounding) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Mat3 R = testing::RandomRotation(rng);
+    const Mat3 J = R * Vec3(0.0, 0.3, 0.3).asDiagonal() * R.transpose();
+    const PrincipalMoments p = ComputePrincipalMoments(J);
+    EXPECT_FALSE(p.has_negative()) << p.ToString();
+    EXPECT_TRUE(p.has_zero()) << p.ToString();
+    EXPECT_NO_THROW(Body("rod", 1.0, Vec3::Zero(), J));
+  }
+}
+
+TEST(Body, PrincipalMomentsClassifyTheInertia) {
+  const PrincipalMoments antenna =
+      ComputePrincipalMoments(Vec3(-3.5e-8, 3.5e-8, 9.1e-8).asDiagonal());
+  EXPECT_TRUE(antenna.has_negative());
+  EXPECT_FALSE(antenna.is_physical());
+  EXPECT_EQ(antenna.ToString(), "principal moments -3.5e-08, 3.5e-08, 9.1e-08 kg m²");
+  const PrincipalMoments flat = ComputePrincipalMoments(Vec3(1.0, 1.0, 3.0).asDiagonal());
+  EXPECT_FALSE(flat.has_negative());
+  EXPECT_TRUE(flat.violates_triangle_inequality());
+  EXPECT_FALSE(flat.is_physical());
+  // a rod: zero is physical
+  EXPECT_TRUE(ComputePrincipalMoments(Vec3(0.0, 1.0, 1.0).asDiagonal()).is_physical());
+}
+
+// Finite but too large: m·g, J·ω² and the KKT pivots would overflow, and every energy be NaN.
+TEST(Body, RejectsNumbersTooLargeToComputeWith) {
+  const Mat3 J = Mat3::Identity();
+  EXPECT_THAT([&] { Body("heavy", 1e308, Vec3::Zero(), J); },
+              ThrowsMessage<ModelError>(
+                  AllOf(HasSubstr("body 'heavy': mass 1e+308 kg is too large to compute with"),
+                        HasSubstr("m·g = inf N"))));
+  EXPECT_THAT([&] { Body("far", 1.0, Vec3(1e200, 0.0, 0.0), J); },
+              ThrowsMessage<ModelError>(HasSubstr(
+                  "body 'far': inertia about the body origin is too large to compute with")));
+  EXPECT_THAT([&] { Body("wide", 1.0, Vec3::Zero(), 1e200 * J); },
+              ThrowsMessage<ModelError>(HasSubstr("body 'wide': inertia about the body origin")));
+  // the bound itself: √(largest double), whose square is finite
+  EXPECT_TRUE(std::isfinite(Body::kMaxMagnitude * Body::kMaxMagnitude));
+  EXPECT_NO_THROW(Body("star", 1e150, Vec3::Zero(), 1e150 * J));
 }
 
 TEST(Body, WarnsWhenTheTriangleInequalityFails) {

@@ -1,5 +1,6 @@
 orthodyn_add_test(io_test SOURCES
   urdf_loader_test.cc
+  urdf_inertial_test.cc
   urdf_coordinates_test.cc
   mimic_joint_test.cc
   robot_test.cc

@@ -8,15 +8,29 @@
 
 namespace orthodyn {
 
-/// A body's inertia as URDF writes it: the mass, the inertial frame (origin xyz and rpy in the body
-/// frame) and the six entries of the inertia tensor about the centre of mass in that inertial
-/// frame.
-struct UrdfInertial {
-  double mass = 0.0;
-  Vec3 xyz = Vec3::Zero();
-  Vec3 rpy = Vec3::Zero();
-  double ixx = 0.0, ixy = 0.0, ixz = 0.0, iyy = 0.0, iyz = 0.0, izz = 0.0;
+/// The principal moments of a symmetric inertia J_G and how they compare with a physical body's,
+/// judged up to the round-off J_G carries (see kInertiaRoundOff in body.cc): a moment within
+/// `zero_tolerance` of 0 counts as 0.
+struct ORTHODYN_EXPORT PrincipalMoments {
+  Vec3 values = Vec3::Zero();   ///< ascending, as computed (round-off not removed)
+  double zero_tolerance = 0.0;  ///< a few ε · max |λ|
+  /// λ_min < −tolerance: no distribution of positive mass has this inertia.
+  bool has_negative() const { return values(0) < -zero_tolerance; }
+  /// |λ_min| ≤ tolerance: the body has no inertia about one axis (a rod, a point).
+  bool has_zero() const { return !has_negative() && values(0) <= zero_tolerance; }
+  /// λ_max > λ_min + λ_mid + tolerance: N is indefinite, no physical body has this inertia.
+  bool violates_triangle_inequality() const {
+    return values(2) > values(0) + values(1) + zero_tolerance;
+  }
+  /// Neither negative nor violating the triangle inequality (a zero moment is physical: a rod).
+  bool is_physical() const { return !has_negative() && !violates_triangle_inequality(); }
+  /// "principal moments -3.5e-08, 3.5e-08, 9.1e-08 kg m²"
+  std::string ToString() const;
 };
+
+/// The principal moments of J_G (symmetrized), with the tolerance that separates round-off from a
+/// real violation.
+ORTHODYN_EXPORT PrincipalMoments ComputePrincipalMoments(const Mat3& inertia_G);
 
 /// A rigid body and its constant mass properties.
 ///
@@ -26,8 +40,9 @@ struct UrdfInertial {
 /// is the constant 12×12 mass matrix, and the 6×6 tangent-space inertia used by the solvers.
 ///
 /// Construction rejects what leaves the motion undefined: a non-finite number, m ≤ 0, an
-/// unsymmetric inertia, a negative principal moment. It accepts, with a warning in warnings(), what
-/// real robot files contain although it is non-physical: principal moments that violate the
+/// unsymmetric inertia, numbers too large to compute with (ValidateMassProperties), a negative
+/// principal moment beyond round-off (PrincipalMoments). It accepts, with a warning in warnings(),
+/// what real robot files contain although it is non-physical: principal moments that violate the
 /// triangle inequality (N indefinite) or a zero principal moment (N singular). Nothing in orthodyn
 /// inverts N.
 ///
@@ -40,9 +55,16 @@ class ORTHODYN_EXPORT Body {
   /// @throws ModelError naming the body and the offending numbers.
   Body(std::string name, double mass, const Vec3& com, const Mat3& inertia_G);
 
-  /// URDF's convention: the inertial frame's rpy rotates the inertia into body axes.
-  /// @throws ModelError naming the body and the offending numbers.
-  static Body FromUrdfInertial(std::string name, const UrdfInertial& inertial);
+  /// The checks of the constructor that do not depend on the principal moments: finite numbers,
+  /// m > 0, J_G symmetric, and no number (m, J_A, m c) above kMaxMagnitude, so that the products
+  /// the solvers and energies form (m·g, J·ω², pivots of the KKT factor) stay finite. A loader
+  /// uses it on parts that are merged before the whole is checked.
+  /// @throws ModelError "Body(): body 'name': ..." naming the offending numbers.
+  static void ValidateMassProperties(const std::string& name, double mass, const Vec3& com,
+                                     const Mat3& inertia_G);
+
+  /// √(largest double) ≈ 1.34e154: the product of two numbers below it is finite.
+  static const double kMaxMagnitude;
 
   const std::string& name() const { return name_; }
   double mass() const { return mass_; }
