@@ -6,9 +6,13 @@ target_sources(orthodyn PRIVATE
   src/console_capture.cc
   src/mimic_joint.cc
   src/robot.cc
+  src/urdf_conversion.cc
   src/urdf_coordinates.cc
+  src/urdf_document.cc
   src/urdf_error.cc
-  src/urdf_loader.cc)
+  src/urdf_inertial.cc
+  src/urdf_loader.cc
+  src/urdf_tree.cc)
 # urdfdom::urdfdom_model brings console_bridge::console_bridge, urdfdom_headers and tinyxml (v1,
 # built with TIXML_USE_STL on Debian) through its interface.
 target_link_libraries(orthodyn PRIVATE urdfdom::urdfdom_model)

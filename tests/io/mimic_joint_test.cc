@@ -74,7 +74,7 @@ TEST(MimicJoint, BodiesAreTheUnionOfTheTwoJoints) {
   EXPECT_DOUBLE_EQ(m1.offset(), 0.2);
   EXPECT_EQ(m1.follower().name(), "j3");
   EXPECT_EQ(m1.leader().name(), "j2");
-  EXPECT_EQ(m1.spec().source, "mimics.urdf");
+  EXPECT_EQ(m1.spec().source, "mimics.urdf:18");  // the follower j3's <joint> line
   EXPECT_FALSE(m1.is_quadratic());
   EXPECT_EQ(robot.joint_names, (std::vector<std::string>{"j1", "j2", "s1"}));
 }

@@ -39,6 +39,7 @@ namespace {
 using ::testing::AllOf;
 using ::testing::Contains;
 using ::testing::HasSubstr;
+using ::testing::StartsWith;
 using ::testing::ThrowsMessage;
 
 using testing::HaveRobots;
@@ -97,20 +98,20 @@ TEST(UrdfLoaderErrors, UnknownJointType) {
   const std::string xml =
       Robot(Link("a") + Link("b", Inertial(1)) + JointXml("g1", "gear", "a", "b"));
   EXPECT_THAT([&] { Load(xml); },
-              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf: joint 'g1': urdfdom:"),
+              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf:1: joint 'g1': urdfdom:"),
                                              HasSubstr("no known type [gear]"))));
 }
 
 TEST(UrdfLoaderErrors, NegativeMass) {
   EXPECT_THAT([] { Load(Hinge("", Inertial(-2.0))); },
-              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf: link 'arm':"),
+              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf:1: link 'arm':"),
                                              HasSubstr("mass must be positive, got -2"))));
 }
 
 TEST(UrdfLoaderErrors, NonPhysicalInertia) {
   // a negative principal moment: the Body validation's message, prefixed with file and link
   EXPECT_THAT([] { Load(Hinge("", Inertial(1.0, 0.1, -0.2, 0.1))); },
-              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf: link 'arm':"),
+              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf:1: link 'arm':"),
                                              HasSubstr("negative principal moment"))));
 }
 
@@ -120,7 +121,7 @@ TEST(UrdfLoaderErrors, UnreadableInertiaIsNotSilentlyMassless) {
       "<inertial><mass value='1'/><inertia ixx='nan' iyy='1' izz='1' ixy='0' ixz='0' "
       "iyz='0'/></inertial>";
   EXPECT_THAT([&] { Load(Hinge("", inertial)); },
-              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf: link 'arm': urdfdom:"),
+              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf:1: link 'arm': urdfdom:"),
                                              HasSubstr("ixx is not a valid double"))));
 }
 
@@ -130,7 +131,7 @@ TEST(UrdfLoaderErrors, JointCycle) {
             JointXml("j1", "continuous", "a", "b") + JointXml("j2", "continuous", "b", "c") +
             JointXml("j3", "continuous", "c", "b"));
   EXPECT_THAT([&] { Load(xml); }, ThrowsMessage<UrdfError>(AllOf(
-                                      HasSubstr("test.urdf: joint '"), HasSubstr("form a cycle"),
+                                      HasSubstr("test.urdf:1: joint '"), HasSubstr("form a cycle"),
                                       HasSubstr("'j2'"), HasSubstr("'j3'"))));
   // the same loop, detached from the root
   const std::string detached =
@@ -138,7 +139,7 @@ TEST(UrdfLoaderErrors, JointCycle) {
             JointXml("j2", "fixed", "b", "c") + JointXml("j3", "fixed", "c", "b"));
   EXPECT_THAT([&] { Load(detached); },
               ThrowsMessage<UrdfError>(
-                  AllOf(HasSubstr("test.urdf: joint '"), HasSubstr("form a cycle (links"))));
+                  AllOf(HasSubstr("test.urdf:1: joint '"), HasSubstr("form a cycle (links"))));
 }
 
 // A joint from a link to itself, next to other errors urdfdom reports first (a second root, an
@@ -148,7 +149,7 @@ TEST(UrdfLoaderErrors, SelfLoopIsRefusedBeforeUrdfdomParses) {
   const std::string two_roots =
       Robot(Link("a") + Link("b") + Link("c") + JointXml("j", "fixed", "b", "b"));
   EXPECT_THAT([&] { Load(two_roots); },
-              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf: joint 'j'"),
+              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf:1: joint 'j'"),
                                              HasSubstr("form a cycle (links b -> b)"))));
 }
 
@@ -159,12 +160,12 @@ TEST(UrdfLoaderErrors, TwoParentsWithoutCycle) {
             JointXml("j3", "fixed", "b", "d") + JointXml("j4", "fixed", "c", "d"));
   EXPECT_THAT([&] { Load(xml); },
               ThrowsMessage<UrdfError>(
-                  AllOf(HasSubstr("test.urdf: link 'd':"), HasSubstr("child of two joints"))));
+                  AllOf(HasSubstr("test.urdf:1: link 'd':"), HasSubstr("child of two joints"))));
 }
 
 TEST(UrdfLoaderErrors, TwoRoots) {
   EXPECT_THAT([] { Load(Robot(Link("a", Inertial(1)) + Link("b", Inertial(1)))); },
-              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf: link 'a': urdfdom:"),
+              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf:1: link 'a': urdfdom:"),
                                              HasSubstr("Two root links found: [a] and [b]"))));
 }
 
@@ -174,8 +175,8 @@ TEST(UrdfLoaderErrors, MimicNamingAnUnknownJoint) {
             JointXml("j1", "continuous", "a", "b") +
             JointXml("j2", "continuous", "a", "c", "<mimic joint='elbwo' multiplier='2'/>"));
   EXPECT_THAT([&] { Load(xml); },
-              ThrowsMessage<UrdfError>(
-                  AllOf(HasSubstr("test.urdf: joint 'j2':"), HasSubstr("unknown joint 'elbwo'"))));
+              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf:1: joint 'j2':"),
+                                             HasSubstr("unknown joint 'elbwo'"))));
 }
 
 TEST(UrdfLoaderErrors, MimicCycle) {
@@ -184,34 +185,34 @@ TEST(UrdfLoaderErrors, MimicCycle) {
                                 JointXml("j2", "continuous", "a", "c", "<mimic joint='j1'/>"));
   EXPECT_THAT([&] { Load(xml); },
               ThrowsMessage<UrdfError>(
-                  AllOf(HasSubstr("test.urdf: joint 'j1':"), HasSubstr("form a cycle"))));
+                  AllOf(HasSubstr("test.urdf:1: joint 'j1':"), HasSubstr("form a cycle"))));
 }
 
 TEST(UrdfLoaderErrors, NanInAnOrigin) {
   EXPECT_THAT([] { Load(Hinge("<origin xyz='0 nan 0' rpy='0 0 0'/>")); },
               ThrowsMessage<UrdfError>(
-                  AllOf(HasSubstr("test.urdf: joint 'j': urdfdom:"), HasSubstr("[nan]"))));
+                  AllOf(HasSubstr("test.urdf:1: joint 'j': urdfdom:"), HasSubstr("[nan]"))));
   EXPECT_THAT([] { Load(Hinge("<origin xyz='0 0 0' rpy='inf 0 0'/>")); },
-              ThrowsMessage<UrdfError>(HasSubstr("test.urdf: joint 'j': urdfdom:")));
+              ThrowsMessage<UrdfError>(HasSubstr("test.urdf:1: joint 'j': urdfdom:")));
   EXPECT_THAT(
       [] {
         Load(Hinge("",
                    "<inertial><origin xyz='nan 0 0'/><mass value='1'/><inertia "
                    "ixx='1' iyy='1' izz='1' ixy='0' ixz='0' iyz='0'/></inertial>"));
       },
-      ThrowsMessage<UrdfError>(HasSubstr("test.urdf: link 'arm': urdfdom:")));
+      ThrowsMessage<UrdfError>(HasSubstr("test.urdf:1: link 'arm': urdfdom:")));
 }
 
 TEST(UrdfLoaderErrors, ZeroAxis) {
   EXPECT_THAT([] { Load(Hinge("<axis xyz='0 0 0'/>")); },
               ThrowsMessage<UrdfError>(
-                  AllOf(HasSubstr("test.urdf: joint 'j':"), HasSubstr("<axis> is zero"))));
+                  AllOf(HasSubstr("test.urdf:1: joint 'j':"), HasSubstr("<axis> is zero"))));
 }
 
 TEST(UrdfLoaderErrors, NegativeDamping) {
   EXPECT_THAT(
       [] { Load(Hinge("<dynamics damping='-1'/>")); },
-      ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf: joint 'j':"), HasSubstr("damping"))));
+      ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf:1: joint 'j':"), HasSubstr("damping"))));
 }
 
 TEST(UrdfLoaderErrors, RevoluteWithoutLimits) {
@@ -219,7 +220,7 @@ TEST(UrdfLoaderErrors, RevoluteWithoutLimits) {
       Robot(Link("a") + Link("b", Inertial(1)) + JointXml("j2", "revolute", "a", "b"));
   EXPECT_THAT([&] { Load(xml); },
               ThrowsMessage<UrdfError>(
-                  HasSubstr("test.urdf: joint 'j2': urdfdom: Joint [j2] is of type REVOLUTE but "
+                  HasSubstr("test.urdf:1: joint 'j2': urdfdom: Joint [j2] is of type REVOLUTE but "
                             "it does not specify limits")));
 }
 
@@ -228,7 +229,7 @@ TEST(UrdfLoaderErrors, MasslessLinkBetweenTwoMovingJoints) {
                                 JointXml("j1", "continuous", "base", "mid") +
                                 JointXml("j2", "continuous", "mid", "tip"));
   EXPECT_THAT([&] { Load(xml); },
-              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf: link 'mid':"),
+              ThrowsMessage<UrdfError>(AllOf(HasSubstr("test.urdf:1: link 'mid':"),
                                              HasSubstr("joint 'j1' moves it"),
                                              HasSubstr("joint 'j2' below it"))));
 }
@@ -240,6 +241,167 @@ TEST(UrdfLoaderErrors, NothingToSimulate) {
 }
 
 TEST(UrdfLoaderErrors, UrdfErrorIsAModelError) { EXPECT_THROW(Load("<robot"), ModelError); }
+
+// Every message that names a link or joint carries the line of its element; so do warnings and
+// the joint specs' source. The file below puts each element on a known line.
+TEST(UrdfLoaderErrors, MessagesCarryTheLineOfTheElement) {
+  auto file = [](const std::string& joint_inside, const std::string& mass) {
+    return "<robot name='r'>\n"       // 1
+           "  <link name='base'/>\n"  // 2
+           "  <link name='arm'>\n"    // 3
+           "    <inertial><mass value='" +
+           mass +
+           "'/><inertia ixx='0.1' iyy='0.1' izz='0.1' ixy='0' ixz='0' iyz='0'/></inertial>\n"
+           "  </link>\n"                                 // 5
+           "  <joint name='elbow' type='continuous'>\n"  // 6
+           "    <parent link='base'/><child link='arm'/>" +
+           joint_inside +
+           "\n"
+           "  </joint>\n"
+           "</robot>\n";
+  };
+  EXPECT_THAT([&] { Load(file("<axis xyz='0 0 0'/>", "1")); },
+              ThrowsMessage<UrdfError>(HasSubstr("test.urdf:6: joint 'elbow': <axis> is zero")));
+  EXPECT_THAT(
+      [&] { Load(file("", "-1")); },
+      ThrowsMessage<UrdfError>(HasSubstr("test.urdf:3: link 'arm': mass must be positive")));
+  // urdfdom's own errors point at the element they name
+  EXPECT_THAT([&] { Load(file("<limit effort='x'/>", "1")); },
+              ThrowsMessage<UrdfError>(HasSubstr("test.urdf:6: joint 'elbow': urdfdom:")));
+  const UrdfModel robot = Load(file("", "1"));
+  EXPECT_EQ(robot.model.joint(robot.joints.at(0)).spec().source, "test.urdf:6");
+}
+
+// ------------------------------------------------------------------------------------------------
+// inertias: what is simulated must be physical; what is only written gets a warning
+
+// A torso on a hinge, an antenna (10 g, principal moments -3.5e-8, 3.5e-8, 9.1e-8 kg m²: not a
+// physical body) fixed 0.2 m above it, and a head whose moments are round-off of zero (±2.4e-35
+// from a product of inertia, which is still negative relative to itself) fixed to the torso too.
+const char* kTorsoWithAntenna = R"(<robot name="antenna">
+  <link name="base"/>
+  <joint name="waist" type="continuous">
+    <parent link="base"/><child link="torso"/><axis xyz="0 0 1"/>
+  </joint>
+  <link name="torso">
+    <inertial><mass value="5"/>
+      <inertia ixx="0.1" iyy="0.1" izz="0.05" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="antenna_joint" type="fixed">
+    <parent link="torso"/><child link="antenna"/><origin xyz="0 0 0.2"/>
+  </joint>
+  <link name="antenna">
+    <inertial><mass value="0.01"/>
+      <inertia ixx="-3.5e-8" iyy="3.5e-8" izz="9.1e-8" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="neck" type="fixed">
+    <parent link="torso"/><child link="head"/>
+  </joint>
+  <link name="head">
+    <inertial><mass value="0.5"/>
+      <inertia ixx="0" iyy="0" izz="0" ixy="2.4e-35" ixz="0" iyz="0"/></inertial>
+  </link>
+</robot>)";
+
+TEST(UrdfLoaderInertia, NonPhysicalLinksFixedToAPhysicalBodyLoadWithAWarning) {
+  const UrdfModel robot = Load(kTorsoWithAntenna);
+  ASSERT_EQ(robot.model.num_bodies(), 1);
+  EXPECT_THAT(robot.warnings,
+              Contains("test.urdf:13: link 'antenna': its inertia is not physical (principal "
+                       "moments -3.5e-08, 3.5e-08, 9.1e-08 kg m²: a negative principal moment); "
+                       "accepted: it is merged through fixed joint 'antenna_joint' into body "
+                       "'torso', whose inertia is physical and is what is simulated"));
+  EXPECT_THAT(robot.warnings,
+              Contains(AllOf(StartsWith("test.urdf:20: link 'head': its inertia is not physical "
+                                        "(principal moments -2.4e-35, "),
+                             HasSubstr("2.4e-35 kg m²: a negative principal moment"),
+                             HasSubstr("merged through fixed joint 'neck' into body 'torso'"))));
+  EXPECT_EQ(robot.warnings.size(), 2u) << ::testing::PrintToString(robot.warnings);
+  // the simulated body, by hand: m = 5.51, c = (0, 0, 0.01·0.2/5.51); the antenna adds its own
+  // moments and m d² about x and y, the head m d² with d = c_z
+  const Body& torso = robot.model.body(BodyIndex(0));
+  const double m = 5.51, cz = 0.002 / m;
+  EXPECT_NEAR(torso.mass(), m, 1e-15 * m);
+  EXPECT_NEAR(torso.com().z(), cz, 1e-15);
+  const double d_antenna = 0.2 - cz,
+               Ixx = 0.1 - 3.5e-8 + 5.0 * cz * cz + 0.01 * d_antenna * d_antenna + 0.5 * cz * cz;
+  EXPECT_NEAR(torso.inertia_G()(0, 0), Ixx, 1e-15);
+  EXPECT_NEAR(torso.inertia_G()(2, 2), 0.05 + 9.1e-8, 1e-15);
+}
+
+TEST(UrdfLoaderInertia, NonPhysicalLinkWeldedToTheWorldLoadsWithAWarning) {
+  const std::string xml =
+      Robot(Link("base",
+                 "<inertial><mass value='1'/><inertia ixx='-1' iyy='1' izz='1' ixy='0' "
+                 "ixz='0' iyz='0'/></inertial>") +
+            JointXml("j", "continuous", "base", "arm") + Link("arm", Inertial(1.0)));
+  const UrdfModel robot = Load(xml);
+  EXPECT_THAT(robot.warnings,
+              Contains(AllOf(StartsWith("test.urdf:1: link 'base': its inertia is not physical"),
+                             HasSubstr("welded to the world, so its inertia is not simulated"))));
+}
+
+TEST(UrdfLoaderInertia, MergedBodyThatIsStillNonPhysicalIsRefusedNamingItsLinks) {
+  // a plate whose moment -0.5 kg m² no torso of 0.1 kg m² can make up for
+  const std::string xml =
+      Robot(Link("base") + JointXml("j", "continuous", "base", "torso") +
+            Link("torso", Inertial(1.0, 0.1, 0.1, 0.1)) +
+            JointXml("plate_joint", "fixed", "torso", "plate") +
+            Link("plate",
+                 "<inertial><mass value='0.1'/><inertia ixx='-0.5' iyy='0.5' izz='0.5' "
+                 "ixy='0' ixz='0' iyz='0'/></inertial>"));
+  EXPECT_THAT([&] { Load(xml); },
+              ThrowsMessage<UrdfError>(AllOf(
+                  HasSubstr("test.urdf:1: link 'torso': body 'torso', merged from links 'torso', "
+                            "'plate' across fixed joints, is not physical: inertia has a negative "
+                            "principal moment (principal moments -0.4"))));
+  // with merge_fixed = false the plate is its own body, and refused as itself
+  UrdfOptions welded;
+  welded.merge_fixed = false;
+  EXPECT_THAT([&] { Load(xml, welded); },
+              ThrowsMessage<UrdfError>(
+                  HasSubstr("test.urdf:1: link 'plate': inertia has a negative principal moment")));
+}
+
+TEST(UrdfLoaderInertia, RoundOffNegativeMomentOnAMovingBodyLoads) {
+  // -1e-32 next to 0.01: 1e-30 relative, far below the 16 ε round-off tolerance (body.cc)
+  const UrdfModel robot =
+      Load(Hinge("",
+                 "<inertial><mass value='1'/><inertia ixx='-1e-32' iyy='0.01' izz='0.01' "
+                 "ixy='0' ixz='0' iyz='0'/></inertial>"));
+  ASSERT_EQ(robot.model.num_bodies(), 1);
+  EXPECT_THAT(robot.warnings,
+              Contains(HasSubstr("test.urdf:1: body 'arm': zero principal moment")));
+}
+
+TEST(UrdfLoaderInertia, NumbersTooLargeToComputeWithAreRefusedNamingTheLink) {
+  // finite, but m·g is infinite; and so would be every energy
+  EXPECT_THAT(
+      [] {
+        Load(Hinge("",
+                   "<inertial><mass value='1e308'/><inertia ixx='1' iyy='1' izz='1' ixy='0' "
+                   "ixz='0' iyz='0'/></inertial>"));
+      },
+      ThrowsMessage<UrdfError>(HasSubstr(
+          "test.urdf:1: link 'arm': mass 1e+308 kg is too large to compute with (m·g = inf N")));
+  EXPECT_THAT(
+      [] {
+        Load(Hinge("",
+                   "<inertial><mass value='1'/><inertia ixx='1e300' iyy='1e300' izz='1e300' "
+                   "ixy='0' ixz='0' iyz='0'/></inertial>"));
+      },
+      ThrowsMessage<UrdfError>(HasSubstr("test.urdf:1: link 'arm': inertia about the body origin "
+                                         "is too large to compute with")));
+  // also where the link would not be simulated: bad numbers are bad input
+  EXPECT_THAT(
+      [] {
+        Load(Robot(Link("base",
+                        "<inertial><mass value='1e308'/><inertia ixx='1' iyy='1' "
+                        "izz='1' ixy='0' ixz='0' iyz='0'/></inertial>") +
+                   JointXml("j", "continuous", "base", "arm") + Link("arm", Inertial(1.0))));
+      },
+      ThrowsMessage<UrdfError>(HasSubstr("test.urdf:1: link 'base': mass 1e+308 kg")));
+}
 
 // urdfdom's console output is captured, never printed, and the caller's handler comes back.
 class RecordingHandler : public console_bridge::OutputHandler {
@@ -348,7 +510,7 @@ TEST(UrdfLoaderMerging, JointSpecFromTheUrdfJointFrame) {
   ASSERT_EQ(robot.model.num_joints(), 1);
   const JointSpec& spec = robot.model.joint(robot.joints[0]).spec();
   EXPECT_EQ(spec.type, "revolute");
-  EXPECT_EQ(spec.source, "test.urdf");
+  EXPECT_EQ(spec.source, "test.urdf:4");  // the <joint name="shoulder"> line
   EXPECT_EQ(spec.bodies, (std::vector<BodyIndex>{kWorld, BodyIndex(0)}));
   EXPECT_LE((spec.X_PJ.leftCols<3>() - Rz(0.3)).norm(), 1e-15);
   EXPECT_LE((spec.X_PJ.col(3) - Vec3(0, 0, 0.5)).norm(), 1e-15);
@@ -479,7 +641,7 @@ TEST(UrdfLoaderBuilder, AddsToAnExistingBuilder) {
   // the same robot again clashes by name
   EXPECT_THAT([&] { AddUrdfString(kArmWithTool, Registry(), {}, "arm.urdf", &builder); },
               ThrowsMessage<UrdfError>(
-                  AllOf(HasSubstr("arm.urdf: link 'arm':"), HasSubstr("exists already"))));
+                  AllOf(HasSubstr("arm.urdf:10: link 'arm':"), HasSubstr("exists already"))));
   const Model model = std::move(builder).Build();
   EXPECT_EQ(model.num_bodies(), 2);
   EXPECT_EQ(model.gravity(), Vec3::Zero());  // AddUrdf* leave gravity alone

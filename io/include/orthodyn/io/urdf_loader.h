@@ -67,8 +67,8 @@ struct UrdfMimic {
 /// merged (or "fixed" with merge_fixed = false), floating → no joint: the child is a free body. The
 /// joint frame J is the URDF joint frame, i.e. the child link frame at q = 0: X_PJ = X_BP · [R(rpy)
 /// | xyz] on the parent body B (which carries the parent link P at X_BP), X_CJ = identity (the
-/// child link defines its body), axis = the URDF axis. JointSpec::source is the file, so joint
-/// messages read "robot.urdf: joint 'elbow'".
+/// child link defines its body), axis = the URDF axis. JointSpec::source is the file and the line
+/// of the <joint> element, so joint messages read "robot.urdf:42: joint 'elbow'".
 ///
 /// <dynamics damping="d"> (d > 0) becomes JointSpringDamper(name + ".damping", joint, 0, d, 0):
 /// the generalized force −d v. friction is recorded here and in left_out, not simulated.
@@ -82,6 +82,17 @@ struct UrdfMimic {
 /// link. (Pinocchio accepts such links when the composite inertia below is enough; orthodyn's
 /// maximal coordinates need every body to have mass, and a clear error beats a singular matrix at
 /// run time.)
+///
+/// Inertias. What is simulated must be physical; what is only written need not be. Each link's
+/// <inertial> is checked first: a non-finite number, a negative mass, or numbers too large to
+/// compute with (Body::kMaxMagnitude: mass 1e308 makes m·g infinite) is a UrdfError naming the
+/// link. Its principal moments are then judged after merging: a body built from one link with mass
+/// must have no negative principal moment (beyond round-off, PrincipalMoments), else a UrdfError
+/// naming the link; a body merged from several links must be physical as a whole, else a UrdfError
+/// naming the body and its links; a link that is not physical on its own (a negative moment, the
+/// triangle inequality violated) but merged into a physical body or welded to the world gets a
+/// warning naming it. Public files contain such links: a 10 g antenna with moments (-3.5e-8,
+/// 3.5e-8, 9.1e-8) kg m², a head whose moments are round-off of zero.
 ///
 /// Free bodies. A floating joint, and the root with UrdfOptions::floating_base, leave a body with
 /// no tree joint. The JointSpace view (core/joint_space.h) requires every body to be placed by a
@@ -110,7 +121,9 @@ struct ORTHODYN_EXPORT UrdfInfo {
   /// friction, left-out massless links and their joints, floating joints, an ignored floating_base.
   std::vector<std::string> left_out;
   /// Non-fatal findings: urdfdom's warnings, the model's body warnings (e.g. an inertia that
-  /// violates the triangle inequality), each prefixed with the file.
+  /// violates the triangle inequality), non-physical links that are not simulated as they are
+  /// written (merged or welded to the world), each prefixed with the file and, for an element, its
+  /// line ("robot.urdf:12: link 'antenna': ...").
   std::vector<std::string> warnings;
 
   /// The frame of a URDF link, or null.
@@ -135,7 +148,8 @@ struct ORTHODYN_EXPORT UrdfModel : UrdfInfo {
 };
 
 /// Reads and loads a URDF file.
-/// @throws UrdfError `file: element 'name': problem` for anything the file cannot be read for,
+/// @throws UrdfError `file:line: element 'name': problem` (line of the <link> or <joint> element
+///   at fault; `file:row:col:` for malformed XML) for anything the file cannot be read for,
 ///   urdfdom rejects (its messages quoted), or orthodyn cannot simulate (see UrdfInfo).
 ORTHODYN_EXPORT UrdfModel LoadUrdfFile(const std::filesystem::path& path,
                                        const JointRegistry& registry,
