@@ -66,7 +66,24 @@ TEST(CliBadUrdf, NegativePrincipalMoment) {
   // the loader rejects a negative principal moment
   ExpectBadInput(
       Bad("negative_principal_moment.urdf"),
-      {Bad("negative_principal_moment.urdf"), "link 'arm'", "negative principal moment"});
+      {Bad("negative_principal_moment.urdf") + ":4: link 'arm'", "negative principal moment"});
+}
+
+TEST(CliBadUrdf, MergedBodyThatIsStillNonPhysical) {
+  // the plate's own inertia is not physical, and merging it into the torso does not make up for it
+  const std::string file = Bad("nonphysical_merged_body.urdf");
+  ExpectBadInput(file,
+                 {file + ":4: link 'torso': body 'torso', merged from links 'torso', 'plate' "
+                         "across fixed joints, is not physical: inertia has a negative principal "
+                         "moment"},
+                 {}, "info");
+}
+
+TEST(CliBadUrdf, MassTooLargeToComputeWith) {
+  // mass 1e308 is finite, but m·g is not: the load fails before any energy could print nan
+  const std::string file = Bad("huge_mass.urdf");
+  ExpectBadInput(file, {file + ":4: link 'arm': mass 1e+308 kg is too large to compute with"});
+  ExpectBadInput(file, {file + ":4: link 'arm'"}, {}, "info");
 }
 
 TEST(CliBadUrdf, JointCycle) {

@@ -67,5 +67,19 @@ TEST(CliInfo, WarningsFrictionAndDamping) {
   EXPECT_THAT(r.out, HasSubstr("total mass (moving): 1 kg"));
 }
 
+TEST(CliInfo, WarnsAboutANonPhysicalLinkFixedToAPhysicalBody) {
+  // an antenna whose own inertia is not physical, merged into the torso it is fixed to
+  const std::string file = (kData / "nonphysical_fixed_link.urdf").string();
+  const Result r = RunCli({"info", file});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out,
+              HasSubstr("warnings: 1\n  " + file +
+                        ":6: link 'antenna': its inertia is not physical (principal moments "
+                        "-3.5e-08, 3.5e-08, 9.1e-08 kg m²: a negative principal moment); "
+                        "accepted: it is merged through fixed joint 'antenna_joint' into "
+                        "body 'torso', whose inertia is physical and is what is simulated\n"));
+  EXPECT_THAT(r.out, HasSubstr("torso: 5.01 kg (merged links: antenna)"));
+}
+
 }  // namespace
 }  // namespace orthodyn::cli::testing
