@@ -8,7 +8,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include "orthodyn/core/body.h"
 #include "orthodyn/core/error.h"
+#include "orthodyn/core/force_element.h"
 #include "orthodyn/core/invariants.h"
 #include "orthodyn/core/joint_force_elements.h"
 #include "orthodyn/core/joint_space.h"
@@ -79,6 +81,177 @@ struct Robot::Impl {
     for (const auto& element : urdf.model.force_elements()) {
       has_nonconservative_elements = has_nonconservative_elements || !element->is_conservative();
     }
+    SetUpQueries();
+  }
+
+  // The queries' buffers, sized once so that the queries allocate nothing.
+  void SetUpQueries() {
+    const int nw = map.num_velocities();
+    base_columns = base ? 6 : 0;
+    nu = base_columns + nw;
+    // The map's read-back indices: reading back 0, 1, 2, … gives the index each URDF coordinate
+    // is read from.
+    const Eigen::VectorXd q_index = map.FromSpacePositions(
+        Eigen::VectorXd::LinSpaced(map.num_space_positions(), 0, map.num_space_positions() - 1));
+    const Eigen::VectorXd v_index = map.FromSpaceVelocities(
+        Eigen::VectorXd::LinSpaced(map.num_space_velocities(), 0, map.num_space_velocities() - 1));
+    for (int k = 0; k < nw; ++k) {
+      read_q.push_back(static_cast<int>(q_index(k)));
+      read_v.push_back(static_cast<int>(v_index(k)));
+    }
+    const Eigen::MatrixXd C = map.VelocityMap();
+    coupling.resize(static_cast<size_t>(C.rows()));
+    for (int i = 0; i < C.rows(); ++i) {
+      for (int k = 0; k < C.cols(); ++k) {
+        if (C(i, k) != 0.0) coupling[static_cast<size_t>(i)].push_back({k, C(i, k)});
+      }
+    }
+    q_now = Eigen::VectorXd::Zero(nw);
+    v_now = Eigen::VectorXd::Zero(nw);
+    q_space_now = Eigen::VectorXd::Zero(space.num_positions());
+    v_space_now = Eigen::VectorXd::Zero(space.num_velocities());
+    vdot_space = Eigen::VectorXd::Zero(space.num_velocities());
+    unit_velocity = Eigen::VectorXd::Zero(6);
+    for (const JointIndex j : space.tree_joints()) {
+      unit_velocity.resize(
+          std::max<Eigen::Index>(unit_velocity.size(), model().joint(j).num_velocities()));
+    }
+    unit_velocity.setZero();
+    body_jacobians.assign(static_cast<size_t>(model().num_bodies()), Jacobian6::Zero(6, nu));
+    jacobian_scratch = Jacobian6::Zero(6, nu);
+    momentum_scratch = Jacobian6::Zero(6, nu);
+    mass_matrix = Eigen::MatrixXd::Zero(nu, nu);
+    bias = gravity_term = udot_query = Eigen::VectorXd::Zero(nu);
+    query_force = Eigen::VectorXd::Zero(model().num_coordinates());
+  }
+
+  // After every change of `state`: the cached q, v and the queries' validity.
+  void StateChanged() {
+    space.GetPositions(state, &q_space_now);
+    space.GetVelocities(state, &v_space_now);
+    for (size_t k = 0; k < read_q.size(); ++k) {
+      q_now(static_cast<Eigen::Index>(k)) = q_space_now(read_q[k]);
+      v_now(static_cast<Eigen::Index>(k)) = v_space_now(read_v[k]);
+    }
+    jacobians_valid = mass_valid = bias_valid = gravity_valid = false;
+  }
+
+  // World-aligned Jacobian of every body at its frame origin, rows (ω; ȧ), columns u. A tree
+  // joint moves its child by the relative twist R_Jp (ω_rel, ṗ_rel) of Jc's origin (linear in v);
+  // a point r of the child moves with ṗ = R_Jp ṗ_rel + R_Jp ω_rel × (r − o_Jc).
+  void EnsureJacobians() {
+    if (jacobians_valid) return;
+    for (Jacobian6& J : body_jacobians) J.setZero();
+    if (base) {
+      Jacobian6& J = body_jacobians[static_cast<size_t>(base->value())];
+      J.leftCols<6>().setIdentity();
+    }
+    for (const JointIndex j : space.placement_order()) {
+      const Joint& joint = model().joint(j);
+      const JointSpec& spec = joint.spec();
+      const BodyIndex parent = joint.bodies()[0], child = joint.bodies()[1];
+      Jacobian6& J_C = body_jacobians[static_cast<size_t>(child.value())];
+      const Mat3 R_C = state.R(child);
+      const Vec3 a_C = state.a(child);
+      Mat3 R_P = Mat3::Identity();
+      if (parent != kWorld) {
+        const Jacobian6& J_P = body_jacobians[static_cast<size_t>(parent.value())];
+        R_P = state.R(parent);
+        const Mat3 shift = Skew(a_C - state.a(parent));
+        J_C = J_P;
+        J_C.bottomRows<3>().noalias() -= shift * J_P.topRows<3>();
+      }
+      const Mat3 R_Jp = R_P * spec.X_PJ.leftCols<3>();
+      const Vec3 r = -R_C * spec.X_CJ.col(3);  // a_C − o_Jc
+      const int nv = joint.num_velocities();
+      const auto qj = q_space_now.segment(space.position_offset(j), joint.num_positions());
+      for (int i = 0; i < nv; ++i) {
+        unit_velocity(i) = 1.0;
+        Vec3 omega_rel, pdot_rel;
+        joint.CalcRelativeVelocity(qj, unit_velocity.head(nv), &omega_rel, &pdot_rel);
+        unit_velocity(i) = 0.0;
+        const Vec3 omega = R_Jp * omega_rel;
+        Vec6 column;
+        column << omega, R_Jp * pdot_rel + omega.cross(r);
+        for (const Coupling& c : coupling[static_cast<size_t>(space.velocity_offset(j) + i)]) {
+          J_C.col(base_columns + c.source) += c.scale * column;
+        }
+      }
+    }
+    jacobians_valid = true;
+  }
+
+  // M = Σ_b J_bᵀ M6_b J_b, J_b in body axes (the tangent inertia's).
+  void EnsureMassMatrix() {
+    if (mass_valid) return;
+    EnsureJacobians();
+    mass_matrix.setZero();
+    for (int b = 0; b < model().num_bodies(); ++b) {
+      const Mat3 Rt = state.R(BodyIndex(b)).transpose();
+      const Jacobian6& J = body_jacobians[static_cast<size_t>(b)];
+      jacobian_scratch.topRows<3>().noalias() = Rt * J.topRows<3>();
+      jacobian_scratch.bottomRows<3>().noalias() = Rt * J.bottomRows<3>();
+      momentum_scratch.noalias() = model().body(BodyIndex(b)).tangent_inertia() * jacobian_scratch;
+      mass_matrix.noalias() += jacobian_scratch.transpose() * momentum_scratch;
+    }
+    // exactly symmetric
+    for (int i = 0; i < nu; ++i) {
+      for (int k = 0; k < i; ++k) {
+        mass_matrix(i, k) = mass_matrix(k, i) = 0.5 * (mass_matrix(i, k) + mass_matrix(k, i));
+      }
+    }
+    mass_valid = true;
+  }
+
+  // −M u̇₀ at `s` (same x as the state), u̇₀ the forward dynamics under gravity alone: the force
+  // elements other than gravity (dampers, springs) are cancelled by an opposite extra force.
+  void CalcBias(const State& s, Eigen::VectorXd* out) {
+    EnsureMassMatrix();
+    query_force.setZero();
+    for (const auto& element : model().force_elements()) {
+      if (dynamic_cast<const Gravity*>(element.get()) == nullptr) {
+        element->AddGeneralizedForce(model(), s, query_force);
+      }
+    }
+    query_force = -query_force;
+    CalcForwardDynamics(model(), s, &dynamics, &query_force);
+    dynamics_current = false;
+    space.GetVelocityDerivatives(s, dynamics.xddot, &vdot_space);
+    if (base) {
+      const BodyIndex b = *base;
+      const Eigen::Map<const Mat34> Xddot(dynamics.xddot.data() + kBodyCoords * b.value());
+      udot_query.head<3>() =
+          AngularAcceleration(s.R(b), s.Xdot(b).leftCols<3>(), Xddot.leftCols<3>());
+      udot_query.segment<3>(3) = Xddot.col(3);
+    }
+    for (size_t k = 0; k < read_v.size(); ++k) {
+      udot_query(base_columns + static_cast<Eigen::Index>(k)) = vdot_space(read_v[k]);
+    }
+    out->noalias() = -mass_matrix * udot_query;
+  }
+
+  void EnsureBias() {
+    if (bias_valid) return;
+    CalcBias(state, &bias);
+    bias_valid = true;
+  }
+
+  void EnsureGravity() {
+    if (gravity_valid) return;
+    scratch.t = state.t;
+    scratch.x = state.x;
+    scratch.xdot.setZero();
+    CalcBias(scratch, &gravity_term);
+    gravity_valid = true;
+  }
+
+  const UrdfFrame& Frame(std::string_view link) const {
+    const UrdfFrame* frame = urdf.FindFrame(link);
+    if (frame == nullptr) {
+      throw std::out_of_range(
+          fmt::format("Robot: {}: no link '{}' (left out, or not in the file)", urdf.source, link));
+    }
+    return *frame;
   }
 
   const Model& model() const { return urdf.model; }
@@ -149,8 +322,9 @@ struct Robot::Impl {
     dynamics_current = false;
   }
 
-  void StartRun() {
-    state.t = 0.0;
+  void StartRun(double t) {
+    state.t = t;
+    StateChanged();
     MeasureStiffness();
     rattle.Restart();
     has_effort = false;
@@ -172,6 +346,7 @@ struct Robot::Impl {
                       : 1;
     substeps = std::max(substeps, n);
     for (int k = 0; k < n; ++k) AdvanceOnce(h / n);
+    StateChanged();
   }
 
   void AdvanceOnce(double h) {
@@ -241,6 +416,21 @@ struct Robot::Impl {
   Eigen::VectorXd query_tau_space, extra_force, nonconservative_force;
   Eigen::VectorXd q_space, v_space, vdot_space, vdot;
   std::vector<JointReaction> reactions;
+  // Queries (see the class comment): caches valid until the state changes.
+  struct Coupling {
+    int source = 0;  // the URDF coordinate a JointSpace velocity follows
+    double scale = 1.0;
+  };
+  std::vector<std::vector<Coupling>> coupling;  // per JointSpace velocity: v_space = C w
+  std::vector<int> read_q, read_v;  // URDF coordinate k is q_space(read_q[k]), v_space(read_v[k])
+  int base_columns = 0, nu = 0;
+  Eigen::VectorXd q_now, v_now, q_space_now, v_space_now;
+  Eigen::VectorXd unit_velocity;          // e_i for CalcRelativeVelocity, the largest joint nv
+  std::vector<Jacobian6> body_jacobians;  // per body, world-aligned at its origin, 6 × nu
+  Jacobian6 jacobian_scratch, momentum_scratch;
+  Eigen::MatrixXd mass_matrix;
+  Eigen::VectorXd bias, gravity_term, udot_query, query_force;
+  bool jacobians_valid = false, mass_valid = false, bias_valid = false, gravity_valid = false;
   bool has_nonconservative_elements = false;
   bool has_effort = false;
   bool dynamics_current = false;
@@ -266,7 +456,7 @@ Robot::Robot(UrdfModel urdf, RattleOptions rattle_options)
     : impl_(std::make_unique<Impl>(std::move(urdf), rattle_options)) {
   impl_->Place(Eigen::VectorXd::Zero(num_positions()), Eigen::VectorXd::Zero(num_velocities()),
                &impl_->state);
-  impl_->StartRun();
+  impl_->StartRun(0.0);
 }
 
 Robot::Robot(Robot&&) noexcept = default;
@@ -279,20 +469,23 @@ const std::vector<std::string>& Robot::joint_names() const { return impl_->urdf.
 int Robot::num_positions() const { return impl_->map.num_positions(); }
 int Robot::num_velocities() const { return impl_->map.num_velocities(); }
 bool Robot::floating_base() const { return impl_->base.has_value(); }
+int Robot::num_dofs() const { return impl_->nu; }
 
-void Robot::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+void Robot::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t) {
+  if (!std::isfinite(t)) throw StateError("Robot: t is not finite");
   impl_->Place(q, v, &impl_->state);
-  impl_->StartRun();
+  impl_->StartRun(t);
 }
 
 void Robot::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const BasePose& base,
-                     const BaseTwist& base_twist) {
+                     const BaseTwist& base_twist, double t) {
+  if (!std::isfinite(t)) throw StateError("Robot: t is not finite");
   // Validate everything before touching the state, so that a bad input leaves it as it was.
   impl_->SetBase(&impl_->scratch, base, base_twist);
   impl_->Place(q, v, &impl_->scratch);
   impl_->state.x = impl_->scratch.x;
   impl_->state.xdot = impl_->scratch.xdot;
-  impl_->StartRun();
+  impl_->StartRun(t);
 }
 
 void Robot::Step(double h, const Eigen::VectorXd& tau) {
@@ -310,17 +503,8 @@ void Robot::Step(double h) {
 
 double Robot::time() const { return impl_->state.t; }
 
-Eigen::VectorXd Robot::q() const {
-  Eigen::VectorXd q_space;
-  impl_->space.GetPositions(impl_->state, &q_space);
-  return impl_->map.FromSpacePositions(q_space);
-}
-
-Eigen::VectorXd Robot::v() const {
-  Eigen::VectorXd v_space;
-  impl_->space.GetVelocities(impl_->state, &v_space);
-  return impl_->map.FromSpaceVelocities(v_space);
-}
+const Eigen::VectorXd& Robot::q() const { return impl_->q_now; }
+const Eigen::VectorXd& Robot::v() const { return impl_->v_now; }
 
 BasePose Robot::base_pose() const {
   if (!impl_->base) return {};
@@ -341,17 +525,141 @@ Eigen::VectorXd Robot::qdd() {
 }
 
 Mat34 Robot::LinkPose(std::string_view link) const {
-  const UrdfFrame* frame = impl_->urdf.FindFrame(link);
-  if (frame == nullptr) {
-    throw std::out_of_range(fmt::format("Robot: {}: no link '{}' (left out, or not in the file)",
-                                        impl_->urdf.source, link));
-  }
-  if (frame->body == kWorld) return frame->X_BF;
-  const auto X_WB = impl_->state.X(frame->body);
+  const UrdfFrame& frame = impl_->Frame(link);
+  if (frame.body == kWorld) return frame.X_BF;
+  const auto X_WB = impl_->state.X(frame.body);
   Mat34 X_WF;
-  X_WF.leftCols<3>() = X_WB.leftCols<3>() * frame->X_BF.leftCols<3>();
-  X_WF.col(3) = X_WB.leftCols<3>() * frame->X_BF.col(3) + X_WB.col(3);
+  X_WF.leftCols<3>() = X_WB.leftCols<3>() * frame.X_BF.leftCols<3>();
+  X_WF.col(3) = X_WB.leftCols<3>() * frame.X_BF.col(3) + X_WB.col(3);
   return X_WF;
+}
+
+SpatialVelocity Robot::LinkVelocity(std::string_view link, VelocityFrame frame) const {
+  const UrdfFrame& f = impl_->Frame(link);
+  if (f.body == kWorld) return {};
+  const State& s = impl_->state;
+  const Mat3 R_WB = s.R(f.body);
+  SpatialVelocity V;
+  V.omega = s.AngularVelocityWorld(f.body);
+  V.v = s.Xdot(f.body).col(3) + V.omega.cross(R_WB * f.X_BF.col(3));
+  if (frame == VelocityFrame::kBodyAxes) {
+    const Mat3 R_WF = R_WB * f.X_BF.leftCols<3>();
+    V.omega = R_WF.transpose() * V.omega;
+    V.v = R_WF.transpose() * V.v;
+  }
+  return V;
+}
+
+Jacobian6 Robot::LinkJacobian(std::string_view link, VelocityFrame frame) const {
+  Jacobian6 J(6, num_dofs());
+  LinkJacobian(link, frame, &J);
+  return J;
+}
+
+void Robot::LinkJacobian(std::string_view link, VelocityFrame frame, Jacobian6* J) const {
+  Impl& r = *impl_;
+  const UrdfFrame& f = r.Frame(link);
+  J->resize(6, r.nu);
+  if (f.body == kWorld) {
+    J->setZero();
+    return;
+  }
+  r.EnsureJacobians();
+  const Jacobian6& J_B = r.body_jacobians[static_cast<size_t>(f.body.value())];
+  const Mat3 R_WB = r.state.R(f.body);
+  const Mat3 shift = Skew(R_WB * f.X_BF.col(3));  // the frame's origin less the body's
+  if (frame == VelocityFrame::kWorldAxes) {
+    *J = J_B;
+    J->bottomRows<3>().noalias() -= shift * J_B.topRows<3>();
+    return;
+  }
+  const Mat3 R_FW = (R_WB * f.X_BF.leftCols<3>()).transpose();
+  r.jacobian_scratch = J_B;
+  r.jacobian_scratch.bottomRows<3>().noalias() -= shift * J_B.topRows<3>();
+  J->topRows<3>().noalias() = R_FW * r.jacobian_scratch.topRows<3>();
+  J->bottomRows<3>().noalias() = R_FW * r.jacobian_scratch.bottomRows<3>();
+}
+
+Eigen::MatrixXd Robot::MassMatrix() const {
+  Eigen::MatrixXd M(num_dofs(), num_dofs());
+  MassMatrix(&M);
+  return M;
+}
+
+void Robot::MassMatrix(Eigen::MatrixXd* M) const {
+  impl_->EnsureMassMatrix();
+  *M = impl_->mass_matrix;  // same size after the first call: no allocation
+}
+
+Eigen::VectorXd Robot::InverseDynamics(const Eigen::VectorXd& udot) const {
+  Eigen::VectorXd tau(num_dofs());
+  InverseDynamics(udot, &tau);
+  return tau;
+}
+
+void Robot::InverseDynamics(const Eigen::VectorXd& udot, Eigen::VectorXd* tau) const {
+  Impl& r = *impl_;
+  if (udot.size() != r.nu) {
+    throw std::invalid_argument(fmt::format(
+        "Robot::InverseDynamics(): {}: udot has {} entries, expected num_dofs() = {}{}",
+        r.urdf.source, udot.size(), r.nu, r.base ? " (6 for the floating base first)" : ""));
+  }
+  if (!udot.allFinite()) {
+    throw std::invalid_argument("Robot::InverseDynamics(): udot is not finite");
+  }
+  r.EnsureBias();
+  tau->resize(r.nu);
+  *tau = r.bias;
+  tau->noalias() += r.mass_matrix * udot;
+}
+
+Eigen::VectorXd Robot::BiasTerm() const {
+  Eigen::VectorXd b(num_dofs());
+  BiasTerm(&b);
+  return b;
+}
+
+void Robot::BiasTerm(Eigen::VectorXd* b) const {
+  impl_->EnsureBias();
+  *b = impl_->bias;
+}
+
+Eigen::VectorXd Robot::GravityTerm() const {
+  Eigen::VectorXd g(num_dofs());
+  GravityTerm(&g);
+  return g;
+}
+
+void Robot::GravityTerm(Eigen::VectorXd* g) const {
+  impl_->EnsureGravity();
+  *g = impl_->gravity_term;
+}
+
+double Robot::mass() const {
+  double m = 0.0;
+  for (int b = 0; b < model().num_bodies(); ++b) m += model().body(BodyIndex(b)).mass();
+  return m;
+}
+
+Vec3 Robot::CenterOfMass() const {
+  const State& s = impl_->state;
+  Vec3 moment = Vec3::Zero();
+  for (int b = 0; b < model().num_bodies(); ++b) {
+    const Body& body = model().body(BodyIndex(b));
+    moment += body.mass() * (s.R(BodyIndex(b)) * body.com() + s.a(BodyIndex(b)));
+  }
+  return moment / mass();
+}
+
+Vec3 Robot::CenterOfMassVelocity() const {
+  const State& s = impl_->state;
+  Vec3 momentum = Vec3::Zero();
+  for (int b = 0; b < model().num_bodies(); ++b) {
+    const Body& body = model().body(BodyIndex(b));
+    momentum += body.mass() *
+                (s.Xdot(BodyIndex(b)).leftCols<3>() * body.com() + s.Xdot(BodyIndex(b)).col(3));
+  }
+  return momentum / mass();
 }
 
 JointReaction Robot::Reaction(std::string_view joint) {

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "orthodyn/core/state.h"
 #include "orthodyn/core/types.h"
 #include "orthodyn/export.h"
 #include "orthodyn/io/urdf_loader.h"
@@ -17,7 +18,6 @@
 namespace orthodyn {
 
 class JointRegistry;
-struct State;
 
 /// The pose of a floating base: its root link's frame in the world. A rotation matrix, not a
 /// quaternion: the engine's unknowns are R itself (DESIGN §1).
@@ -60,6 +60,17 @@ struct StiffnessReport {
   int max_substeps = 1;  ///< the most substeps one Step took in this run
 };
 
+/// A link frame's velocity: the angular velocity ω and the velocity v of the frame's origin, both
+/// in the axes VelocityFrame names (kWorldAxes: world-aligned, Pinocchio's LOCAL_WORLD_ALIGNED;
+/// kBodyAxes: the link's own axes, Pinocchio's LOCAL).
+struct SpatialVelocity {
+  Vec3 omega = Vec3::Zero();
+  Vec3 v = Vec3::Zero();
+};
+
+/// 6 × num_dofs(): rows (ω; v), angular first as in SpatialVelocity (Pinocchio puts linear first).
+using Jacobian6 = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
 struct RobotOptions {
   UrdfOptions urdf;
   RattleOptions rattle;
@@ -76,6 +87,32 @@ struct RobotOptions {
 /// Step() advances by RATTLE with τ held over the step, in substeps where joint dampers are too
 /// stiff for h (StiffnessReport); it allocates nothing. Accelerations,
 /// reactions and link poses are computed on request at the current state.
+///
+/// Joint-space queries (Pinocchio's crba, rnea, nonLinearEffects, computeGeneralizedGravity,
+/// centerOfMass, getFrameVelocity, getFrameJacobian) are evaluated at the current state, the one
+/// SetState or Step left, and are const; each has a form that writes into a caller's buffer
+/// (resized only when its size differs), and MassMatrix, InverseDynamics and LinkJacobian in that
+/// form allocate nothing once warmed up. Their generalized velocity u has num_dofs() entries:
+/// with a fixed base u = v; with a floating base u = (ω, ṗ, v), the base twist in world axes as
+/// BaseTwist defines it, so the mass matrix includes the base's 6 coordinates (as Pinocchio's nv
+/// does; Pinocchio's base velocity is (linear, angular) in the base's axes instead). Its
+/// derivative u̇ is (BaseAcceleration::omega_dot, v_dot, q̈), its effort (the moment about the
+/// base frame's origin and the force on the base, world axes; τ). URDF joint damping is not part
+/// of InverseDynamics, BiasTerm or GravityTerm, as in Pinocchio's rnea: with damping d the
+/// motion obeys M u̇ + b = τ − d v.
+///
+/// How they are computed. Every body's world-aligned Jacobian at its origin comes from the tree
+/// joints' own relative velocities (Joint::CalcRelativeVelocity, linear in v), propagated from
+/// the root, mimic followers folded in by the URDF coupling; M = Σ_b J_bᵀ M6_b J_b with the body's
+/// tangent inertia in body axes. The bias b(q, v) = −M u̇₀, with u̇₀ the engine's forward dynamics
+/// under gravity alone (every other force element cancelled, τ = 0); the gravity term the same at
+/// v = 0. This reuses the engine's general joint interface (plugin joints, the mimic coupling
+/// rows) instead of a second, joint-type-specific Newton–Euler pass, and keeps InverseDynamics the
+/// exact inverse of ForwardDynamics; it costs one factorization per state, cached with M and the
+/// Jacobians until the state changes.
+///
+/// A Robot is not thread-safe, not even its const queries: they fill internal caches. Use one
+/// Robot per thread.
 ///
 /// @code
 ///   Robot robot = Robot::FromUrdfFile("ur5_robot.urdf");
@@ -105,13 +142,16 @@ class ORTHODYN_EXPORT Robot {
   int num_velocities() const;
   /// True when the root link is a free body (BasePose / BaseTwist apply).
   bool floating_base() const;
+  /// The size of the queries' generalized velocity u: num_velocities(), plus 6 with a floating
+  /// base.
+  int num_dofs() const;
 
-  /// Sets t = 0 and the state from q, v (URDF order); for a floating base also the base's pose
-  /// and twist (the overload without them keeps the base where it is).
+  /// Sets the time t and the state from q, v (URDF order); for a floating base also the base's
+  /// pose and twist (the overload without them keeps the base where it is).
   /// @throws StateError for a wrong size, a non-finite number or a rotation that is not proper.
-  void SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+  void SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t = 0.0);
   void SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const BasePose& base,
-                const BaseTwist& base_twist);
+                const BaseTwist& base_twist, double t = 0.0);
 
   /// Advances by h with joint efforts τ (URDF order) held constant over the step.
   /// @throws std::invalid_argument for a τ of the wrong size; NumericalError as Rattle::Step.
@@ -120,8 +160,10 @@ class ORTHODYN_EXPORT Robot {
   void Step(double h);
 
   double time() const;
-  Eigen::VectorXd q() const;
-  Eigen::VectorXd v() const;
+  /// The current q and v (URDF order), read from the bodies by SetState and Step: no work and no
+  /// allocation here.
+  const Eigen::VectorXd& q() const;
+  const Eigen::VectorXd& v() const;
   BasePose base_pose() const;
   BaseTwist base_twist() const;
   /// q̈ at the current state under the efforts of the last Step (none before the first).
@@ -129,6 +171,37 @@ class ORTHODYN_EXPORT Robot {
   /// World pose X_WF = [R | p] of a URDF link's frame (merged links included).
   /// @throws std::out_of_range naming the link if the robot has no such link.
   Mat34 LinkPose(std::string_view link) const;
+  /// The velocity of a link frame (merged links included) at the current state.
+  /// @throws std::out_of_range as LinkPose.
+  SpatialVelocity LinkVelocity(std::string_view link,
+                               VelocityFrame frame = VelocityFrame::kWorldAxes) const;
+  /// The link frame's Jacobian: LinkVelocity = J u (rows ω; v), for the axes `frame` names.
+  /// A link welded to the world has J = 0.
+  /// @throws std::out_of_range as LinkPose.
+  Jacobian6 LinkJacobian(std::string_view link,
+                         VelocityFrame frame = VelocityFrame::kWorldAxes) const;
+  void LinkJacobian(std::string_view link, VelocityFrame frame, Jacobian6* J) const;
+
+  /// The joint-space mass matrix M(q), num_dofs() square, symmetric positive definite.
+  Eigen::MatrixXd MassMatrix() const;
+  void MassMatrix(Eigen::MatrixXd* M) const;
+  /// τ = M u̇ + b at the current (q, v), for the accelerations u̇ (num_dofs()); no damping.
+  /// @throws std::invalid_argument for a u̇ of the wrong size or not finite.
+  Eigen::VectorXd InverseDynamics(const Eigen::VectorXd& udot) const;
+  void InverseDynamics(const Eigen::VectorXd& udot, Eigen::VectorXd* tau) const;
+  /// b(q, v) = τ for u̇ = 0: gravity, Coriolis and centrifugal efforts (no damping).
+  Eigen::VectorXd BiasTerm() const;
+  void BiasTerm(Eigen::VectorXd* b) const;
+  /// g(q) = b(q, 0): the efforts that hold the robot still against gravity.
+  Eigen::VectorXd GravityTerm() const;
+  void GravityTerm(Eigen::VectorXd* g) const;
+  /// The mass of the simulated bodies. With a fixed base, the root link and what is fixed to it
+  /// are part of the world and not included (Pinocchio includes them: they do not move).
+  double mass() const;
+  /// The centre of mass of the simulated bodies (see mass()) and its velocity, world.
+  Vec3 CenterOfMass() const;
+  Vec3 CenterOfMassVelocity() const;
+
   /// The wrench a joint exerts on its child link at the current state under the last efforts,
   /// world axes, about the child joint frame's origin (solvers/joint_reactions.h).
   /// @throws std::out_of_range naming the joint if it is not a joint of the model (a merged fixed
