@@ -308,7 +308,9 @@ Eigen::MatrixXd ReferenceTree::MassMatrix(const Eigen::VectorXd& q) const {
   return M;
 }
 
-Eigen::VectorXd ReferenceTree::Bias(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
+Eigen::VectorXd ReferenceTree::InverseDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                               const Eigen::VectorXd& vdot) const {
+  if (vdot.size() != nv_) throw std::invalid_argument("ReferenceTree: vdot has the wrong size");
   const std::vector<BodyKinematics> k = Kinematics(*this, q, &v);
   const int n = num_bodies();
   // Uniform gravity as a fictitious upward acceleration of the world: a_0 = (0, −g).
@@ -319,18 +321,28 @@ Eigen::VectorXd ReferenceTree::Bias(const Eigen::VectorXd& q, const Eigen::Vecto
   for (int i = 0; i < n; ++i) {
     const int p = joints_[i].parent;
     const BodyKinematics& b = k[i];
-    const Vec6 vJ = b.S * v.segment(v_offset_[i], b.S.cols());
-    acc[i] = b.X_up * (p < 0 ? a0 : acc[p]) + b.c + CrossMotion(b.vel) * vJ;
+    const int ni = static_cast<int>(b.S.cols());
+    const Vec6 vJ = b.S * v.segment(v_offset_[i], ni);
+    acc[i] = b.X_up * (p < 0 ? a0 : acc[p]) + b.S * vdot.segment(v_offset_[i], ni) + b.c +
+             CrossMotion(b.vel) * vJ;
     const Mat6 I = SpatialInertia(bodies_[i]);
     f[i] = I * acc[i] + CrossForce(b.vel) * (I * b.vel);
   }
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(nv_);
   for (int i = n - 1; i >= 0; --i) {
     const int ni = static_cast<int>(k[i].S.cols());
-    tau.segment(v_offset_[i], ni) =
-        k[i].S.transpose() * f[i] + joints_[i].damping * v.segment(v_offset_[i], ni);
+    tau.segment(v_offset_[i], ni) = k[i].S.transpose() * f[i];
     const int p = joints_[i].parent;
     if (p >= 0) f[p] += k[i].X_up.transpose() * f[i];
+  }
+  return tau;
+}
+
+Eigen::VectorXd ReferenceTree::Bias(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
+  Eigen::VectorXd tau = InverseDynamics(q, v, Eigen::VectorXd::Zero(nv_));
+  for (int i = 0; i < num_bodies(); ++i) {
+    const int ni = ReferenceJointNv(joints_[i].type);
+    tau.segment(v_offset_[i], ni) += joints_[i].damping * v.segment(v_offset_[i], ni);
   }
   return tau;
 }
@@ -381,6 +393,49 @@ void ReferenceTree::BodyVelocity(const Eigen::VectorXd& q, const Eigen::VectorXd
   const BodyKinematics& b = k.at(body);
   *omega_world = b.R * b.vel.head<3>();
   *adot = b.R * b.vel.tail<3>();
+}
+
+Eigen::MatrixXd ReferenceTree::BodyJacobian(const Eigen::VectorXd& q, int body) const {
+  const std::vector<BodyKinematics> k = Kinematics(*this, q, nullptr);
+  const BodyKinematics& target = k.at(body);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, nv_);
+  // Joint j's columns move body j (and everything below it) by the spatial velocity S_j in body
+  // j's coordinates at its origin; at the target's origin, in world axes: ω = R_j S_ω,
+  // v = R_j S_v + ω × (a_target − a_j).
+  for (int j = body; j >= 0; j = joints_[j].parent) {
+    const BodyKinematics& b = k[j];
+    for (int c = 0; c < b.S.cols(); ++c) {
+      const Vec3 w = b.R * b.S.col(c).head<3>();
+      J.col(v_offset_[j] + c) << w, b.R * b.S.col(c).tail<3>() + w.cross(target.a - b.a);
+    }
+  }
+  return J;
+}
+
+bool ReferenceTree::WeldedToWorld(int body) const {
+  for (int j = body; j >= 0; j = joints_.at(j).parent) {
+    if (joints_[j].type != Type::kWeld) return false;
+  }
+  return true;
+}
+
+void ReferenceTree::CenterOfMass(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                 bool moving_only, double* mass, Eigen::Vector3d* c,
+                                 Eigen::Vector3d* cdot) const {
+  const std::vector<BodyKinematics> k = Kinematics(*this, q, &v);
+  *mass = 0.0;
+  *c = *cdot = Vec3::Zero();
+  for (int i = 0; i < num_bodies(); ++i) {
+    if (moving_only && WeldedToWorld(i)) continue;
+    const double m = bodies_[i].mass;
+    const Vec3 r = k[i].R * bodies_[i].com;  // from the body origin to its centre of mass
+    const Vec3 w = k[i].R * k[i].vel.head<3>();
+    *mass += m;
+    *c += m * (k[i].a + r);
+    *cdot += m * (k[i].R * k[i].vel.tail<3>() + w.cross(r));
+  }
+  *c /= *mass;
+  *cdot /= *mass;
 }
 
 double ReferenceTree::KineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {

@@ -98,6 +98,9 @@ class ReferenceTree {
   Eigen::MatrixXd MassMatrix(const Eigen::VectorXd& q) const;
   // RNEA with v̇ = 0: Coriolis/centrifugal + gravity + damping (so M v̇ + Bias = τ).
   Eigen::VectorXd Bias(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const;
+  // RNEA: M v̇ + Coriolis/centrifugal + gravity, without the joint dampers (Pinocchio's rnea).
+  Eigen::VectorXd InverseDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                  const Eigen::VectorXd& vdot) const;
   // M⁻¹ (τ − Bias), by an LDLT of M.
   Eigen::VectorXd Acceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                const Eigen::VectorXd& tau) const;
@@ -110,6 +113,15 @@ class ReferenceTree {
   // World angular velocity and the (world) velocity of the body frame origin.
   void BodyVelocity(const Eigen::VectorXd& q, const Eigen::VectorXd& v, int body,
                     Eigen::Vector3d* omega_world, Eigen::Vector3d* adot) const;
+  // 6 × nv, world-aligned: rows the world angular velocity and the world velocity of the body
+  // frame's origin, per unit v.
+  Eigen::MatrixXd BodyJacobian(const Eigen::VectorXd& q, int body) const;
+  // True when every joint between the body and the world is a weld (the body cannot move).
+  bool WeldedToWorld(int body) const;
+  // Total mass, centre of mass and its velocity (world) of all bodies, or with moving_only of
+  // those not welded to the world.
+  void CenterOfMass(const Eigen::VectorXd& q, const Eigen::VectorXd& v, bool moving_only,
+                    double* mass, Eigen::Vector3d* c, Eigen::Vector3d* cdot) const;
   double KineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const;
   // −Σ m_i gᵀ (world position of COM i).
   double PotentialEnergy(const Eigen::VectorXd& q) const;
