@@ -96,5 +96,32 @@ TEST(Allocation, RobotStepsAllocateNothing) {
   EXPECT_EQ(robot.stats().steps, 221);
 }
 
+// The joint-space queries' output-argument forms, at a new state every time (a Step invalidates
+// their caches), on the arm's merged tool frame: after one warm-up call they allocate nothing.
+TEST(Allocation, RobotQueriesAllocateNothing) {
+  Robot robot = Robot::FromUrdfFile(ORTHODYN_BUNDLED_ARM);
+  robot.SetState(Eigen::VectorXd::LinSpaced(6, -0.5, 0.5), Eigen::VectorXd::Constant(6, 0.2));
+  const Eigen::VectorXd qdd = Eigen::VectorXd::LinSpaced(6, 1.0, -1.0);
+  Eigen::MatrixXd M(6, 6);
+  Eigen::VectorXd tau(6);
+  Jacobian6 J(6, 6), J_local(6, 6);
+  const auto query = [&] {
+    robot.MassMatrix(&M);
+    robot.InverseDynamics(qdd, &tau);
+    robot.LinkJacobian("tcp", VelocityFrame::kWorldAxes, &J);
+    robot.LinkJacobian("tcp", VelocityFrame::kBodyAxes, &J_local);
+  };
+  robot.Step(1e-3);
+  query();
+  const long before = allocations.load();
+  for (int n = 0; n < 50; ++n) {
+    robot.Step(1e-3);
+    query();
+  }
+  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_GT(M.trace(), 0.0);
+  EXPECT_NE(J, J_local);
+}
+
 }  // namespace
 }  // namespace orthodyn
