@@ -4,6 +4,7 @@
 #include <fmt/ostream.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "orthodyn/core/error.h"
 
@@ -13,6 +14,19 @@ Model::Model() = default;
 Model::Model(Model&&) noexcept = default;
 Model& Model::operator=(Model&&) noexcept = default;
 Model::~Model() = default;
+
+void Model::ThrowBodyIndexOutOfRange(int b) const {
+  throw std::out_of_range(fmt::format(
+      "Model::body(): body index {} is out of range: the model has {} bodies (0 to {}){}", b,
+      num_bodies(), num_bodies() - 1,
+      b == kWorld.value() ? "; kWorld is not a body, test for it before asking for a body" : ""));
+}
+
+void Model::ThrowJointIndexOutOfRange(int j) const {
+  throw std::out_of_range(fmt::format(
+      "Model::joint(): joint index {} is out of range: the model has {} joints (0 to {})", j,
+      num_joints(), num_joints() - 1));
+}
 
 std::optional<BodyIndex> Model::FindBody(std::string_view name) const {
   const auto it = body_by_name_.find(std::string(name));

@@ -92,6 +92,11 @@ void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr,
                                          StatusText(c->status)));
   }
   impl_->B = cholmod_zeros(static_cast<size_t>(n), 1, CHOLMOD_REAL, c);
+  if (impl_->B == nullptr || c->status < CHOLMOD_OK) {
+    throw std::runtime_error(
+        fmt::format("CholmodSolver::Analyze(): cannot allocate the right-hand side: {}",
+                    StatusText(c->status)));
+  }
   ++num_analyses_;
 }
 
@@ -104,9 +109,13 @@ FactorStatus CholmodSolver::Factorize() {
   cholmod_factorize(impl_->A, impl_->L, c);
   ++num_factorizations_;
   FactorStatus status;
-  if (c->status != CHOLMOD_OK || impl_->L->minor < impl_->L->n) {
+  // A failed LLᵀ leaves minor < n (the column where a pivot was not positive), whatever the
+  // status; a status below CHOLMOD_OK is CHOLMOD's own failure; CHOLMOD_NOT_POSDEF and
+  // CHOLMOD_DSMALL are numerical.
+  const size_t minor = impl_->L->minor;
+  if (c->status != CHOLMOD_OK || minor < impl_->L->n) {
     status.ok = false;
-    const size_t minor = impl_->L->minor;
+    status.singular = c->status >= CHOLMOD_OK;
     if (minor < impl_->L->n) {
       const int* perm = static_cast<const int*>(impl_->L->Perm);
       status.failed_row = perm != nullptr ? perm[minor] : static_cast<int>(minor);
@@ -116,29 +125,63 @@ FactorStatus CholmodSolver::Factorize() {
   return status;
 }
 
-void CholmodSolver::Solve(const double* b, double* x) {
+FactorStatus CholmodSolver::Solve(const double* b, double* x) {
   cholmod_common* c = &impl_->common;
+  ORTHODYN_DEMAND(impl_->L != nullptr);
   const size_t n = impl_->L->n;
   std::memcpy(impl_->B->x, b, n * sizeof(double));
-  cholmod_solve2(CHOLMOD_A, impl_->L, impl_->B, nullptr, &impl_->X, nullptr, &impl_->Y, &impl_->E,
-                 c);
-  ORTHODYN_DEMAND(impl_->X != nullptr);
+  const int ok = cholmod_solve2(CHOLMOD_A, impl_->L, impl_->B, nullptr, &impl_->X, nullptr,
+                                &impl_->Y, &impl_->E, c);
+  FactorStatus status;
+  if (!ok || impl_->X == nullptr || c->status < CHOLMOD_OK) {
+    status.ok = false;
+    status.message = StatusText(c->status);
+    return status;
+  }
   std::memcpy(x, impl_->X->x, n * sizeof(double));
+  return status;
 }
 
-double CholmodSolver::rcond() { return cholmod_rcond(impl_->L, &impl_->common); }
+double CholmodSolver::rcond() {
+  const double value = cholmod_rcond(impl_->L, &impl_->common);
+  if (value < 0.0 || impl_->common.status < CHOLMOD_OK) {
+    throw std::runtime_error(
+        fmt::format("CholmodSolver::rcond(): {}", StatusText(impl_->common.status)));
+  }
+  return value;
+}
 
 void CholmodSolver::PivotsByRow(double* d) const {
   const cholmod_factor* L = impl_->L;
-  ORTHODYN_DEMAND(L != nullptr && !L->is_super && !L->is_ll);
+  ORTHODYN_DEMAND(L != nullptr);
   const int* perm = static_cast<const int*>(L->Perm);
-  const int* col = static_cast<const int*>(L->p);
   const double* x = static_cast<const double*>(L->x);
-  for (size_t k = 0; k < L->n; ++k) {
-    // In a simplicial LDLᵀ factor the first entry of each column is D's diagonal.
-    d[perm != nullptr ? perm[k] : static_cast<int>(k)] = x[col[k]];
+  auto row_of = [&](size_t k) { return perm != nullptr ? perm[k] : static_cast<int>(k); };
+  if (!L->is_super) {
+    // In a simplicial factor the first entry of each column is the diagonal: D's, or L's.
+    const int* col = static_cast<const int*>(L->p);
+    for (size_t k = 0; k < L->n; ++k) {
+      const double diagonal = x[col[k]];
+      d[row_of(k)] = L->is_ll ? diagonal * diagonal : diagonal;
+    }
+    return;
+  }
+  // A supernode s holds columns super[s] .. super[s+1]−1 as one dense column-major block of
+  // pi[s+1] − pi[s] rows starting at px[s]; its leading square is lower triangular.
+  const int* super = static_cast<const int*>(L->super);
+  const int* pi = static_cast<const int*>(L->pi);
+  const int* px = static_cast<const int*>(L->px);
+  for (size_t s = 0; s < L->nsuper; ++s) {
+    const int rows = pi[s + 1] - pi[s];
+    for (int k = super[s]; k < super[s + 1]; ++k) {
+      const int local = k - super[s];
+      const double diagonal = x[px[s] + local + static_cast<ptrdiff_t>(local) * rows];
+      d[row_of(static_cast<size_t>(k))] = diagonal * diagonal;
+    }
   }
 }
+
+int CholmodSolver::size() const { return impl_->L == nullptr ? 0 : static_cast<int>(impl_->L->n); }
 
 std::string CholmodSolver::method() const {
   if (impl_->L == nullptr) return "none";

@@ -1,8 +1,10 @@
 #include "orthodyn/solvers/forward_dynamics.h"
 
+#include "check_sizes.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
 #include "orthodyn/solvers/workspace.h"
+#include "solver_scratch.h"
 
 namespace orthodyn {
 
@@ -21,31 +23,39 @@ void MultiplyMassMatrix(const Model& model, const Eigen::VectorXd& v,
   }
 }
 
-void CalcGamma(const Model& model, const State& state, Workspace* ws) {
+namespace internal {
+
+void CalcGamma(const Model& model, const State& state, SolverScratch* scratch) {
   for (int b = 0; b < model.num_bodies(); ++b) {
     const auto Rdot = state.Xdot(BodyIndex(b)).leftCols<3>();
     const Mat3 C = -2.0 * Rdot.transpose() * Rdot;
-    ws->s_orth.segment<kOrthonormalityRows>(kOrthonormalityRows * b) << C(0, 0), C(0, 1), C(0, 2),
-        C(1, 1), C(1, 2), C(2, 2);
+    scratch->s_orth.segment<kOrthonormalityRows>(kOrthonormalityRows * b) << C(0, 0), C(0, 1),
+        C(0, 2), C(1, 1), C(1, 2), C(2, 2);
   }
   for (int j = 0; j < model.num_joints(); ++j) {
     const Joint& joint = model.joint(JointIndex(j));
-    joint.CalcGamma(ws->inputs.input(j),
-                    ws->s_joint.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows()));
+    joint.CalcGamma(
+        scratch->inputs.input(j),
+        scratch->s_joint.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows()));
   }
 }
+
+}  // namespace internal
 
 void CalcForwardDynamics(const Model& model, const State& state, Workspace* ws,
                          const Eigen::VectorXd* extra_force) {
   ws->CheckBelongsTo(model);
-  ws->inputs.Bind(state.x, &state.xdot, state.t);
-  CalcGeneralizedForces(model, state, ws->f);
-  if (extra_force != nullptr) ws->f += *extra_force;
-  ws->kkt.Factorize(state.x, ws->inputs, state.t);
-  ws->x_factored = state.x;
-  CalcGamma(model, state, ws);
-  ws->kkt.Solve(ws->f, ws->s_orth, ws->s_joint, &ws->xddot, &ws->mu);
-  if (ws->options().compute_lambda) ws->kkt.RecoverLambda(ws->xddot, ws->f, ws->mu, &ws->Lambda);
+  internal::CheckStateSizes(model, state, "CalcForwardDynamics()");
+  internal::CheckExtraForceSize(model, extra_force, "CalcForwardDynamics()");
+  internal::SolverScratch& s = ws->scratch();
+  s.inputs.Bind(state.x, &state.xdot, state.t);
+  CalcGeneralizedForces(model, state, s.f);
+  if (extra_force != nullptr) s.f += *extra_force;
+  s.kkt.Factorize(state.x, s.inputs, state.t);
+  s.x_factored = state.x;
+  internal::CalcGamma(model, state, &s);
+  s.kkt.Solve(s.f, s.s_orth, s.s_joint, &ws->xddot, &ws->mu);
+  if (ws->options().compute_lambda) s.kkt.RecoverLambda(ws->xddot, s.f, ws->mu, &ws->Lambda);
 }
 
 }  // namespace orthodyn

@@ -5,13 +5,14 @@
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
 #include "orthodyn/solvers/workspace.h"
+#include "solver_scratch.h"
 
 namespace orthodyn {
 
 void CalcJointReactions(const Model& model, const State& state, const Workspace& ws,
                         std::vector<JointReaction>* reactions) {
   ws.CheckBelongsTo(model);
-  ORTHODYN_DEMAND(state.x == ws.x_factored);
+  ORTHODYN_DEMAND(state.x == ws.scratch().x_factored);
   reactions->resize(static_cast<size_t>(model.num_joints()));
   for (int j = 0; j < model.num_joints(); ++j) {
     const Joint& joint = model.joint(JointIndex(j));
@@ -24,7 +25,8 @@ void CalcJointReactions(const Model& model, const State& state, const Workspace&
     if (b == kWorld) continue;
     const auto mu = ws.mu.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows());
     const Vec12 generalized =
-        ws.kkt.joint_jacobian(j).middleCols<kBodyCoords>(kBodyCoords * k).transpose() * mu;
+        ws.scratch().kkt.joint_jacobian(j).middleCols<kBodyCoords>(kBodyCoords * k).transpose() *
+        mu;
     const Eigen::Map<const Mat34> F(generalized.data());
     const Mat3 R = state.R(b);
     const Vec3 force = F.col(3);

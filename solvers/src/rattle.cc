@@ -3,18 +3,22 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
+#include "check_sizes.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/invariants.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
 #include "orthodyn/solvers/forward_dynamics.h"
+#include "solver_scratch.h"
 
 namespace orthodyn {
 namespace {
 
-// How far above the tolerance a stagnating Newton residual may sit and still count as round-off.
-constexpr double kRoundOffFloor = 16.0;
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+// Round-off floor of an orthonormality row r_kᵀr_l − δ_kl: ε |G_i| |x| with |G_i| |x| ≤ 2.
+constexpr double kOrthonormalityFloor = 2.0 * kEpsilon;
 
 double MaxAbs(const Eigen::VectorXd& v) { return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff(); }
 
@@ -31,7 +35,7 @@ double OrthonormalityVelocityResidual(const State& state) {
 
 Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions workspace_options)
     : model_(&model), options_(options), ws_(model, workspace_options) {
-  stats_.symbolic_analyses = ws_.kkt.num_analyses();
+  stats_.symbolic_analyses = ws_.num_symbolic_analyses();
   for (const auto& element : model.force_elements()) {
     velocity_dependent_forces_ = velocity_dependent_forces_ || element->depends_on_velocity();
   }
@@ -39,33 +43,53 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
 
 void Rattle::Restart() {
   stats_ = IntegratorStats{};
-  stats_.symbolic_analyses = ws_.kkt.num_analyses();
-  factorizations_before_run_ = ws_.kkt.num_factorizations();
+  stats_.symbolic_analyses = ws_.num_symbolic_analyses();
+  factorizations_before_run_ = ws_.num_numeric_factorizations();
   started_ = false;
 }
 
 void Rattle::FactorAt(const State& state) {
-  ws_.inputs.Bind(state.x, nullptr, state.t);
-  ws_.kkt.Factorize(state.x, ws_.inputs, state.t);
-  ws_.x_factored = state.x;
+  internal::SolverScratch& s = ws_.scratch();
+  s.inputs.Bind(state.x, nullptr, state.t);
+  s.kkt.Factorize(state.x, s.inputs, state.t);
+  s.x_factored = state.x;
 }
 
-std::string Rattle::ElementWithLargestResidual() const {
-  const Model& model = *model_;
+double Rattle::ResidualInFloors(int* worst_row) const {
+  const internal::SolverScratch& s = ws_.scratch();
   Eigen::Index row_orth = 0, row_joint = 0;
-  const double orth = ws_.phi_orth.size() ? ws_.phi_orth.cwiseAbs().maxCoeff(&row_orth) : 0.0;
-  const double joint = ws_.phi_joint.size() ? ws_.phi_joint.cwiseAbs().maxCoeff(&row_joint) : 0.0;
-  if (joint > orth) {
-    const int j = ws_.kkt.structure().row_joint[static_cast<size_t>(row_joint)];
+  const double orth =
+      s.phi_orth.size() ? s.phi_orth.cwiseAbs().maxCoeff(&row_orth) / kOrthonormalityFloor : 0.0;
+  const double joint = s.phi_joint.size()
+                           ? s.phi_joint.cwiseAbs().cwiseQuotient(s.phi_floor).maxCoeff(&row_joint)
+                           : 0.0;
+  // NaN compares false: a non-finite residual is reported as the worst
+  if (joint > orth || std::isnan(joint)) {
+    *worst_row = static_cast<int>(s.phi_orth.size() + row_joint);
+    return std::isnan(orth) ? orth : joint;
+  }
+  *worst_row = static_cast<int>(row_orth);
+  return orth;
+}
+
+// Rows 0 .. 6 nb − 1 are orthonormality rows, then the joint rows.
+std::string Rattle::ElementOfResidualRow(int row) const {
+  const Model& model = *model_;
+  const internal::SolverScratch& s = ws_.scratch();
+  const int n_orth = static_cast<int>(s.phi_orth.size());
+  if (row >= n_orth) {
+    const int j = s.kkt.structure().row_joint[static_cast<size_t>(row - n_orth)];
     return fmt::format("joint '{}'", model.joint(JointIndex(j)).name());
   }
-  const int b = static_cast<int>(row_orth / kOrthonormalityRows);
+  const int b = row / kOrthonormalityRows;
   return fmt::format("body '{}' (orthonormality of R)", model.body(BodyIndex(b)).name());
 }
 
 void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   const Model& model = *model_;
-  Workspace& ws = ws_;
+  internal::CheckStateSizes(model, *state, "Rattle::Step()");
+  internal::CheckExtraForceSize(model, extra_force, "Rattle::Step()");
+  internal::SolverScratch& ws = ws_.scratch();
   if (!started_) {
     CheckState(model, *state);
     if (options_.track_energy) {
@@ -75,11 +99,6 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
     }
     started_ = true;
   }
-  if (extra_force != nullptr && extra_force->size() != model.num_coordinates()) {
-    throw std::invalid_argument(
-        fmt::format("Rattle::Step(): extra force has {} entries, expected {}", extra_force->size(),
-                    model.num_coordinates()));
-  }
   if (!(h > 0.0) || !std::isfinite(h)) {
     throw std::invalid_argument(
         fmt::format("Rattle::Step(): step size must be positive, got {}", h));
@@ -88,6 +107,12 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   if (state->x != ws.x_factored) FactorAt(*state);
 
   const double t = state->t;
+  // Round-off floors of the joint rows (RattleOptions): ε |G_i| |x| with G and x at x_n; the
+  // floor is a scale, and x_{n+1} changes it only in its last digits. A row whose terms are all
+  // zero gets the smallest normal number, so that any residual in it counts.
+  ws.kkt.MultiplyAbsJointJacobian(state->x, ws.phi_floor);
+  ws.phi_floor = (kEpsilon * ws.phi_floor).cwiseMax(std::numeric_limits<double>::min());
+
   // First half kick and drift. Start from u = ẋ + h/2 ẍ, the solution of the KKT system at x_n
   // with right-hand side (M ẋ + h/2 f, h/2 γ); Newton corrections (0, −Φ/h) keep its first block.
   ws.inputs.Bind(state->x, &state->xdot, t);
@@ -95,44 +120,49 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   if (extra_force != nullptr) ws.f += *extra_force;
   MultiplyMassMatrix(model, state->xdot, ws.rhs);
   ws.rhs.noalias() += (0.5 * h) * ws.f;
-  CalcGamma(model, *state, &ws);
+  internal::CalcGamma(model, *state, &ws);
   ws.s_orth *= 0.5 * h;
   ws.s_joint *= 0.5 * h;
-  ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.u, &ws.mu);
+  ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.u, &ws_.mu);
 
   ws.rhs.setZero();
   int iterations = 0;
   double residual = 0.0;  // max |Φ|
-  double scaled = 0.0;    // the same with joint rows relative to the size of the coordinates
+  // The worst row in units of its floor, now and one and two iterations ago.
+  double in_floors = 0.0, one_ago = 0.0, two_ago = 0.0;
+  int worst_row = 0;
   for (;;) {
     ws.x_trial = state->x;
     ws.x_trial.noalias() += h * ws.u;
     ws.inputs.Bind(ws.x_trial, nullptr, t + h);
     CalcOrthonormalityResiduals(ws.x_trial, ws.phi_orth);
     CalcJointResiduals(model, ws.inputs, ws.phi_joint);
-    // Orthonormality rows are dimensionless; joint rows are lengths whose round-off grows with the
-    // size of the coordinates, so their tolerance scales with max |x|.
-    const double previous = scaled;
-    const double length_scale = std::max(1.0, MaxAbs(ws.x_trial));
-    const double orth = MaxAbs(ws.phi_orth), joint = MaxAbs(ws.phi_joint);
-    residual = std::max(orth, joint);
-    scaled = std::max(orth, joint / length_scale);
-    const double tolerance = options_.newton_tolerance;
-    if (scaled <= tolerance) break;
-    // Near round-off the residual stops shrinking; that is convergence, not failure.
-    if (iterations > 0 && scaled > 0.5 * previous && scaled <= kRoundOffFloor * tolerance) break;
-    if (iterations == options_.max_newton_iterations || !std::isfinite(scaled)) {
-      const std::string element = ElementWithLargestResidual();
+    residual = std::max(MaxAbs(ws.phi_orth), MaxAbs(ws.phi_joint));
+    two_ago = one_ago;
+    one_ago = in_floors;
+    in_floors = ResidualInFloors(&worst_row);
+    if (in_floors <= options_.newton_roundoff_factor) break;
+    // Near the floor the residual stops falling; within the bound that is round-off, not failure.
+    if (iterations >= 2 && in_floors > 0.25 * two_ago &&
+        in_floors <= options_.newton_stagnation_factor) {
+      break;
+    }
+    if (iterations == options_.max_newton_iterations || !std::isfinite(in_floors)) {
+      const std::string element = ElementOfResidualRow(worst_row);
+      const double floor = worst_row < ws.phi_orth.size()
+                               ? kOrthonormalityFloor
+                               : ws.phi_floor(worst_row - ws.phi_orth.size());
       throw NumericalError(
           fmt::format(
               "t = {:.6g}: RATTLE: Newton on the position constraints did not converge in "
-              "{} iterations (max |Φ| = {:.3g} at {}, tolerance {:.3g}); try a smaller step",
-              t, iterations, residual, element, tolerance),
+              "{} iterations (max |Φ| = {:.3g}; worst row at {}: {:.3g} times its round-off "
+              "floor {:.3g}, tolerance {:g} floors); try a smaller step",
+              t, iterations, residual, element, in_floors, floor, options_.newton_roundoff_factor),
           t, element, iterations, residual);
     }
     ws.s_orth = (-1.0 / h) * ws.phi_orth;
     ws.s_joint = (-1.0 / h) * ws.phi_joint;
-    ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.du, &ws.mu);
+    ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.du, &ws_.mu);
     ws.u += ws.du;
     ++iterations;
   }
@@ -157,7 +187,7 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   ws.rhs.noalias() += (0.5 * h) * ws.f;
   ws.s_orth.setZero();
   ws.s_joint.setZero();
-  ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &state->xdot, &ws.mu);
+  ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &state->xdot, &ws_.mu);
 
   ++stats_.steps;
   stats_.numeric_factorizations = ws.kkt.num_factorizations() - factorizations_before_run_;

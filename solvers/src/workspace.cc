@@ -1,23 +1,19 @@
 #include "orthodyn/solvers/workspace.h"
 
+#include <limits>
 #include <stdexcept>
 
 #include "orthodyn/core/model.h"
+#include "solver_scratch.h"
 
 namespace orthodyn {
+namespace internal {
 
-Workspace::Workspace(const Model& model, WorkspaceOptions options)
-    : Workspace(model, MakeKktStructure(model), options) {}
-
-Workspace::Workspace(const Model& model, std::shared_ptr<const KktStructure> structure,
-                     WorkspaceOptions options)
-    : inputs(model), kkt(model, std::move(structure)), model_(&model), options_(options) {
+SolverScratch::SolverScratch(const Model& model, std::shared_ptr<const KktStructure> structure)
+    : inputs(model), kkt(model, std::move(structure)) {
   const Eigen::Index n = model.num_coordinates();
   const Eigen::Index m = model.num_joint_rows();
   const Eigen::Index n_orth = kOrthonormalityRows * model.num_bodies();
-  xddot.setZero(n);
-  mu.setZero(m);
-  if (options_.compute_lambda) Lambda.assign(static_cast<size_t>(model.num_bodies()), Mat3::Zero());
   f.setZero(n);
   rhs.setZero(n);
   s_orth.setZero(n_orth);
@@ -28,10 +24,34 @@ Workspace::Workspace(const Model& model, std::shared_ptr<const KktStructure> str
   du.setZero(n);
   x_trial.setZero(n);
   x_factored.setConstant(n, std::numeric_limits<double>::quiet_NaN());
+  phi_floor.setZero(m);
 }
+
+}  // namespace internal
+
+Workspace::Workspace(const Model& model, WorkspaceOptions options)
+    : Workspace(model, MakeKktStructure(model), options) {}
+
+Workspace::Workspace(const Model& model, std::shared_ptr<const KktStructure> structure,
+                     WorkspaceOptions options)
+    : model_(&model),
+      options_(options),
+      scratch_(std::make_unique<internal::SolverScratch>(model, std::move(structure))) {
+  xddot.setZero(model.num_coordinates());
+  mu.setZero(model.num_joint_rows());
+  if (options_.compute_lambda) Lambda.assign(static_cast<size_t>(model.num_bodies()), Mat3::Zero());
+}
+
+Workspace::~Workspace() = default;
 
 void Workspace::CheckBelongsTo(const Model& model) const {
   if (&model != model_) throw std::logic_error("Workspace was built for another Model");
 }
+
+std::string Workspace::solver_method() const { return scratch_->kkt.method(); }
+int Workspace::num_symbolic_analyses() const { return scratch_->kkt.num_analyses(); }
+int Workspace::num_numeric_factorizations() const { return scratch_->kkt.num_factorizations(); }
+double Workspace::last_relative_residual() const { return scratch_->kkt.last_relative_residual(); }
+int Workspace::last_refinement_steps() const { return scratch_->kkt.last_refinement_steps(); }
 
 }  // namespace orthodyn

@@ -51,7 +51,7 @@ TEST(ThinRod, SingularPseudoInertiaSwingsAsTheCompoundPendulum) {
               ::testing::Contains(::testing::HasSubstr("zero principal moment")));
   const JointSpace space(rod.model);
   Workspace ws(rod.model);
-  EXPECT_THAT(ws.kkt.method(), ::testing::HasSubstr("augmented"));
+  EXPECT_THAT(ws.solver_method(), ::testing::HasSubstr("augmented"));
   for (double theta : {-2.0, -0.4, 0.0, 0.9, 2.5}) {
     for (double rate : {0.0, 1.5, -3.0}) {
       State s(rod.model);

@@ -79,5 +79,23 @@ TEST(JointSpace, NamesABodyThatNoJointPlaces) {
       ThrowsMessage<ModelError>(HasSubstr("body 'floating' is not the child of any joint")));
 }
 
+TEST(Model, BodyAndJointCheckTheirIndex) {
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  ModelBuilder builder;
+  const BodyIndex a = builder.AddBody(Body("a", 1.0, Vec3::Zero(), Mat3::Identity()));
+  builder.AddJoint(registry.Create(Revolute("hinge", kWorld, a)));
+  const Model model = std::move(builder).Build();
+  EXPECT_EQ(model.body(a).name(), "a");
+  EXPECT_THAT([&] { model.body(BodyIndex(3)); },
+              ThrowsMessage<std::out_of_range>(HasSubstr(
+                  "Model::body(): body index 3 is out of range: the model has 1 bodies")));
+  EXPECT_THAT([&] { model.body(kWorld); },
+              ThrowsMessage<std::out_of_range>(HasSubstr("kWorld is not a body")));
+  EXPECT_THAT([&] { model.joint(JointIndex(1)); },
+              ThrowsMessage<std::out_of_range>(HasSubstr(
+                  "Model::joint(): joint index 1 is out of range: the model has 1 joints")));
+  EXPECT_THROW(model.joint(JointIndex(-2)), std::out_of_range);
+}
+
 }  // namespace
 }  // namespace orthodyn

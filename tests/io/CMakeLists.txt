@@ -3,6 +3,7 @@ orthodyn_add_test(io_test SOURCES
   urdf_coordinates_test.cc
   mimic_joint_test.cc
   robot_test.cc
+  driven_arms_test.cc
   ${PROJECT_SOURCE_DIR}/tests/testing/joint_space_reference.cc)
 # The shared robots sit beside the repository (CI has shared/ next to it); tests that need them
 # skip with a message when the folder is missing.

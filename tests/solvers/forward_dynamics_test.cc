@@ -1,10 +1,12 @@
 #include "orthodyn/solvers/forward_dynamics.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <random>
 
+#include "orthodyn/core/error.h"
 #include "orthodyn/core/math.h"
 #include "orthodyn/solvers/workspace.h"
 #include "testing/scenes.h"
@@ -42,6 +44,27 @@ TEST(ForwardDynamics, LambdaOfTheTorqueFreeTopIsTheInternalStressOfLemma2) {
         Eigen::SelfAdjointEigenSolver<Mat3>(0.5 * (Lambda + Lambda.transpose())).eigenvalues();
     EXPECT_LE(eig.maxCoeff(), 1e-12 * Lambda.norm());
   }
+}
+
+// The state is checked against the model on every call, not only the first: a State made for
+// another model would otherwise be read out of bounds.
+TEST(ForwardDynamics, RejectsAStateOfAnotherModelOnEveryCall) {
+  const Model model = testing::HeavyTop();
+  ModelBuilder two;
+  two.AddBody(Body("a", 1.0, Vec3::Zero(), Mat3::Identity()));
+  two.AddBody(Body("b", 1.0, Vec3::Zero(), Mat3::Identity()));
+  const Model larger = std::move(two).Build();
+  Workspace ws(model);
+  CalcForwardDynamics(model, State(model), &ws);
+  EXPECT_THAT([&] { CalcForwardDynamics(model, State(larger), &ws); },
+              ::testing::ThrowsMessage<StateError>(::testing::HasSubstr(
+                  "CalcForwardDynamics(): the state does not fit the model: x has 24 entries "
+                  "and xdot 24, expected 12 each")));
+  State short_velocity(model);
+  short_velocity.xdot.resize(6);
+  EXPECT_THROW(CalcForwardDynamics(model, short_velocity, &ws), StateError);
+  const Eigen::VectorXd wrong_force = Eigen::VectorXd::Zero(5);
+  EXPECT_THROW(CalcForwardDynamics(model, State(model), &ws, &wrong_force), std::invalid_argument);
 }
 
 }  // namespace

@@ -57,5 +57,25 @@ TEST(Rattle, RejectsAReflectedInitialState) {
   EXPECT_THROW(rattle.Step(&s, 1e-3), StateError);
 }
 
+// The full CheckState runs on the first step; the sizes are checked on every step, so a state
+// swapped for one of another model later in a run is refused instead of read out of bounds.
+TEST(Rattle, RejectsAStateOfTheWrongSizeOnALaterStep) {
+  const Model model = HeavyTop();
+  State s = SpinningTop(model);
+  Rattle rattle(model);
+  rattle.Step(&s, 1e-3);
+  State wrong = s;
+  wrong.x.conservativeResize(24);
+  wrong.xdot.conservativeResize(24);
+  EXPECT_THAT([&] { rattle.Step(&wrong, 1e-3); },
+              ::testing::ThrowsMessage<StateError>(
+                  HasSubstr("Rattle::Step(): the state does not fit the model: x has 24 entries")));
+  State wrong_velocity = s;
+  wrong_velocity.xdot.resize(3);
+  EXPECT_THROW(rattle.Step(&wrong_velocity, 1e-3), StateError);
+  rattle.Step(&s, 1e-3);  // the run goes on with the right state
+  EXPECT_EQ(rattle.stats().steps, 2);
+}
+
 }  // namespace
 }  // namespace orthodyn

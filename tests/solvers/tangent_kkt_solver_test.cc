@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <limits>
 #include <random>
 
 #include "orthodyn/core/error.h"
@@ -16,6 +17,7 @@
 namespace orthodyn {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
@@ -123,7 +125,9 @@ TEST_P(TangentKktSolverBothMethods, MatchesTheDenseSaddlePointSolutionWithIndefi
   for (int trial = 0; trial < 10; ++trial) {
     const State s = RandomChainState(chain, rng);
     CalcForwardDynamics(chain.model, s, &ws);
-    const DenseSolution dense = SolveDense(chain, s, ws.f);
+    Eigen::VectorXd f(chain.model.num_coordinates());
+    CalcGeneralizedForces(chain.model, s, f);
+    const DenseSolution dense = SolveDense(chain, s, f);
     // The dense system's condition number is modest here (bodies of order 1); 1e-10 leaves room
     // for it while catching any wrong sign or missing term, which shows at order 1.
     EXPECT_LE((ws.xddot - dense.xddot).norm(), 1e-10 * dense.xddot.norm()) << "trial " << trial;
@@ -147,8 +151,8 @@ TEST(TangentKktSolver, AnalysesOnceAndFactorsOncePerCall) {
   const Chain chain = MakeChain(rng);
   Workspace ws(chain.model);
   for (int i = 0; i < 5; ++i) CalcForwardDynamics(chain.model, RandomChainState(chain, rng), &ws);
-  EXPECT_EQ(ws.kkt.num_analyses(), 1);
-  EXPECT_EQ(ws.kkt.num_factorizations(), 5);
+  EXPECT_EQ(ws.num_symbolic_analyses(), 1);
+  EXPECT_EQ(ws.num_numeric_factorizations(), 5);
 }
 
 // A free needle has no inertia about its own axis and nothing constrains that spin: the motion is
@@ -159,7 +163,7 @@ TEST(TangentKktSolver, NamesAFreeBodyWithoutInertiaAboutAnAxis) {
   const Mat3 J = R * Vec3(0.0, 1.0, 1.0).asDiagonal() * R.transpose();
   const Model model = testing::SingleBody(Body("needle", 1.0, Vec3::Zero(), J));
   Workspace ws(model);
-  EXPECT_THAT(ws.kkt.method(), HasSubstr("augmented"));
+  EXPECT_THAT(ws.solver_method(), HasSubstr("augmented"));
   const State s(model);
   EXPECT_THAT([&] { CalcForwardDynamics(model, s, &ws); },
               ThrowsMessage<NumericalError>(HasSubstr(
@@ -219,6 +223,168 @@ TEST(TangentKktSolver, NamesTwoRevolutesOnTheSamePair) {
     EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("joint 'shoulder'")));
     EXPECT_THAT(e.what(), HasSubstr("t = 0"));
   }
+}
+
+// An arm of two revolutes (optionally with a redundant second elbow), every length times
+// `length` and every mass times `mass`: the same mechanism in other units.
+Model ScaledArm(double length, double mass, bool redundant) {
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  ModelBuilder builder;
+  const double moment = mass * length * length;
+  const BodyIndex a = builder.AddBody(Body("arm", 1.0 * mass, Vec3(0.3, 0, 0) * length,
+                                           Vec3(0.01, 0.05, 0.05).asDiagonal() * moment));
+  const BodyIndex b = builder.AddBody(Body("hand", 0.2 * mass, Vec3(0.2, 0, 0) * length,
+                                           Vec3(0.002, 0.01, 0.01).asDiagonal() * moment));
+  std::vector<const char*> names = {"shoulder", "elbow"};
+  if (redundant) names.push_back("elbow_again");
+  for (const char* name : names) {
+    JointSpec spec;
+    spec.name = name;
+    spec.type = "revolute";
+    const bool shoulder = std::string(name) == "shoulder";
+    spec.bodies = {shoulder ? kWorld : a, shoulder ? a : b};
+    spec.axis = Vec3(0, 0.6, 0.8);
+    if (!shoulder) spec.X_PJ.col(3) = Vec3(0.6, 0, 0) * length;
+    builder.AddJoint(registry.Create(spec));
+  }
+  builder.SetGravity(Vec3(0, 0, -9.81) * length);
+  return std::move(builder).Build();
+}
+
+State ScaledArmState(const Model& model, double length) {
+  State s(model);
+  s.X(BodyIndex(1)).col(3) = Vec3(0.6, 0, 0) * length;
+  return s;
+}
+
+struct Units {
+  double length, mass;
+};
+
+class SingularityVerdict : public ::testing::TestWithParam<Units> {};
+
+// Rows in metres and dimensionless rows sit side by side in S, and the bodies' inverse masses
+// weigh them: only the equilibrated matrix gives a verdict that is the same in every unit system.
+TEST_P(SingularityVerdict, IsTheSameInEveryUnitSystem) {
+  const Units units = GetParam();
+  const Model regular = ScaledArm(units.length, units.mass, false);
+  Workspace ws(regular);
+  const State s = ScaledArmState(regular, units.length);
+  ASSERT_NO_THROW(CalcForwardDynamics(regular, s, &ws));
+  // The same motion: the hand falls at g (times the length unit) at its centre of mass, so ẍ of
+  // its origin scales with the length unit alone. Round-off relative to the solution's size.
+  const Model reference = ScaledArm(1.0, 1.0, false);
+  Workspace ws_reference(reference);
+  CalcForwardDynamics(reference, ScaledArmState(reference, 1.0), &ws_reference);
+  EXPECT_LE((ws.xddot.segment<3>(21) / units.length - ws_reference.xddot.segment<3>(21)).norm(),
+            1e-9 * ws_reference.xddot.segment<3>(21).norm());
+
+  const Model redundant = ScaledArm(units.length, units.mass, true);
+  Workspace ws_redundant(redundant);
+  EXPECT_THAT(
+      [&] {
+        CalcForwardDynamics(redundant, ScaledArmState(redundant, units.length), &ws_redundant);
+      },
+      ThrowsMessage<NumericalError>(AllOf(HasSubstr("joint 'elbow'"),
+                                          HasSubstr("joint 'elbow_again'"),
+                                          ::testing::Not(HasSubstr("joint 'shoulder'")))));
+}
+
+// The augmented path (a zero principal moment) decides on its own equilibrated matrix: a needle
+// hinged about an axis across it is regular, a free needle (nothing holds its spin) is singular,
+// in every unit system.
+TEST_P(SingularityVerdict, OfTheAugmentedPathIsTheSameInEveryUnitSystem) {
+  const Units units = GetParam();
+  const Body needle("needle", 0.5 * units.mass, Vec3(0.4, 0, 0) * units.length,
+                    Vec3(0.0, 0.02, 0.02).asDiagonal() * units.mass * units.length * units.length);
+  {
+    const Model free_needle = testing::SingleBody(needle);
+    Workspace ws(free_needle);
+    ASSERT_THAT(ws.solver_method(), HasSubstr("augmented"));
+    EXPECT_THAT([&] { CalcForwardDynamics(free_needle, State(free_needle), &ws); },
+                ThrowsMessage<NumericalError>(HasSubstr("body 'needle': the body has no inertia")));
+  }
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  ModelBuilder builder;
+  const BodyIndex b = builder.AddBody(needle);
+  JointSpec spec;
+  spec.name = "hinge";
+  spec.type = "revolute";
+  spec.bodies = {kWorld, b};
+  spec.axis = Vec3(0, 0, 1);
+  builder.AddJoint(registry.Create(spec));
+  builder.SetGravity(Vec3(0, -9.81, 0) * units.length);
+  const Model hinged = std::move(builder).Build();
+  Workspace ws(hinged);
+  ASSERT_THAT(ws.solver_method(), HasSubstr("augmented"));
+  EXPECT_NO_THROW(CalcForwardDynamics(hinged, State(hinged), &ws));
+}
+
+INSTANTIATE_TEST_SUITE_P(MetresAndKilograms, SingularityVerdict,
+                         ::testing::Values(Units{1.0, 1.0}, Units{1e3, 1e-6}, Units{1e-3, 1e6}));
+
+// Beyond the size that is diagnosed densely, the owner of the failed pivot is named: a chain of
+// 1001 spherical joints (3003 rows) whose last joint is doubled.
+TEST(TangentKktSolver, NamesTheJointOfTheFailedPivotInALargeMatrix) {
+  ModelBuilder builder;
+  BodyIndex parent = kWorld;
+  const int n = 1001;
+  for (int i = 0; i < n; ++i) {
+    const BodyIndex b = builder.AddBody(
+        Body("b" + std::to_string(i), 1.0, Vec3(0.5, 0, 0), Vec3(0.1, 0.2, 0.2).asDiagonal()));
+    const Vec3 p_P = parent == kWorld ? Vec3::Zero() : Vec3(1.0, 0, 0);
+    builder.AddJoint(testing::Spherical(i + 1 == n ? "last" : "s" + std::to_string(i), parent, b,
+                                        p_P, Vec3::Zero()));
+    if (i + 1 == n) builder.AddJoint(testing::Spherical("duplicate", parent, b, p_P, Vec3::Zero()));
+    parent = b;
+  }
+  const Model model = std::move(builder).Build();
+  ASSERT_GT(model.num_joint_rows(), 3000);
+  State s(model);
+  for (int i = 0; i < n; ++i) s.X(BodyIndex(i)).col(3) = Vec3(i, 0, 0);
+  Workspace ws(model);
+  try {
+    CalcForwardDynamics(model, s, &ws);
+    FAIL() << "expected a NumericalError";
+  } catch (const NumericalError& e) {
+    EXPECT_THAT(e.what(),
+                ::testing::AnyOf(HasSubstr("joint 'last'"), HasSubstr("joint 'duplicate'")));
+    EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("unknown")));
+    EXPECT_THAT(e.what(), HasSubstr("redundant"));
+  }
+}
+
+// Refinement on the augmented path runs until the residual stops falling and reports where it
+// stopped: at round-off of the equilibrated system, a backward error of a few ε per entry summed
+// over a row (at most 2·6 + 5 entries per row here, 27 rows).
+TEST(TangentKktSolver, AugmentedPathRefinesToRoundOffAndReportsTheResidual) {
+  std::mt19937 rng(5);
+  const Chain chain = MakeChain(rng);
+  Workspace augmented(chain.model, MakeKktStructure(chain.model, ReducedSolve::kAugmented));
+  Workspace schur(chain.model);
+  for (int trial = 0; trial < 5; ++trial) {
+    const State s = RandomChainState(chain, rng);
+    CalcForwardDynamics(chain.model, s, &augmented);
+    CalcForwardDynamics(chain.model, s, &schur);
+    const double eps = std::numeric_limits<double>::epsilon();
+    EXPECT_LE(augmented.last_relative_residual(), 27 * eps) << "trial " << trial;
+    EXPECT_GE(augmented.last_refinement_steps(), 1);
+    EXPECT_LE(augmented.last_refinement_steps(), 10);
+    EXPECT_EQ(schur.last_relative_residual(), 0.0);
+  }
+}
+
+// A configuration whose R is no rotation at all (here singular) is named by body, with the time,
+// instead of producing NaN accelerations.
+TEST(TangentKktSolver, NamesABodyWhoseRotationIsSingular) {
+  const Model model = testing::HeavyTop();
+  State s(model);
+  s.t = 0.5;
+  s.X(BodyIndex(0)).leftCols<3>().setZero();
+  Workspace ws(model);
+  EXPECT_THAT([&] { CalcForwardDynamics(model, s, &ws); },
+              ThrowsMessage<NumericalError>(
+                  AllOf(HasSubstr("t = 0.5"), HasSubstr("body 'top'"), HasSubstr("singular"))));
 }
 
 }  // namespace

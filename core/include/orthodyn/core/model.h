@@ -29,8 +29,17 @@ class ORTHODYN_EXPORT Model {
   int num_coordinates() const { return kBodyCoords * num_bodies(); }
   /// Σ joint rows (the orthonormality rows, 6 per body, come on top).
   int num_joint_rows() const { return num_joint_rows_; }
-  const Body& body(BodyIndex b) const { return bodies_[static_cast<size_t>(b.value())]; }
-  const Joint& joint(JointIndex j) const { return *joints_[static_cast<size_t>(j.value())]; }
+  /// @throws std::out_of_range naming the index and the number of bodies (kWorld is no body).
+  const Body& body(BodyIndex b) const {
+    // One compare, negative indices included: cheap enough for the stepping loop.
+    if (static_cast<size_t>(b.value()) >= bodies_.size()) ThrowBodyIndexOutOfRange(b.value());
+    return bodies_[static_cast<size_t>(b.value())];
+  }
+  /// @throws std::out_of_range naming the index and the number of joints.
+  const Joint& joint(JointIndex j) const {
+    if (static_cast<size_t>(j.value()) >= joints_.size()) ThrowJointIndexOutOfRange(j.value());
+    return *joints_[static_cast<size_t>(j.value())];
+  }
   /// First row of joint j among the joint rows.
   int joint_row_offset(JointIndex j) const { return row_offsets_[static_cast<size_t>(j.value())]; }
   const std::vector<std::unique_ptr<ForceElement>>& force_elements() const { return forces_; }
@@ -47,6 +56,8 @@ class ORTHODYN_EXPORT Model {
  private:
   friend class ModelBuilder;
   Model();
+  [[noreturn]] void ThrowBodyIndexOutOfRange(int b) const;
+  [[noreturn]] void ThrowJointIndexOutOfRange(int j) const;
 
   std::vector<Body> bodies_;
   std::vector<std::unique_ptr<Joint>> joints_;

@@ -8,10 +8,13 @@
 
 namespace orthodyn {
 
-/// The outcome of a numeric factorization. On failure, `failed_row` is the row of the original
-/// matrix at which it broke down (the owner of that row is the element to report).
+/// The outcome of a CHOLMOD call. On a failed factorization, `singular` says whether the matrix
+/// broke down numerically (then `failed_row` is the row of the original matrix at which it did,
+/// and the owner of that row is the element to report) or CHOLMOD itself failed (memory, invalid
+/// input; `message` says which).
 struct FactorStatus {
   bool ok = true;
+  bool singular = false;
   int failed_row = -1;
   std::string message;
 };
@@ -40,16 +43,20 @@ class ORTHODYN_EXPORT CholmodSolver {
   double* values();
   const double* values() const;
   FactorStatus Factorize();
-  /// x = A⁻¹ b with the current factor. b and x have n entries and may not alias.
-  void Solve(const double* b, double* x);
+  /// x = A⁻¹ b with the current factor. b and x have n entries and may not alias. A failure
+  /// (CHOLMOD's status) comes back in the status, never as a silent garbage x.
+  [[nodiscard]] FactorStatus Solve(const double* b, double* x);
 
   /// CHOLMOD's cheap estimate of the reciprocal condition number, (min/max diagonal of L)², of
   /// the current factor; near round-off it means the matrix is numerically singular even when
   /// every pivot came out positive.
+  /// @throws std::runtime_error with CHOLMOD's status if it cannot compute it.
   double rcond();
-  /// For the LDLᵀ factorization: D's diagonal entry belonging to each row of the original matrix
-  /// (n entries written to d).
+  /// The pivot belonging to each row of the original matrix (n entries written to d): D's
+  /// diagonal for LDLᵀ, L_kk² for LLᵀ (simplicial or supernodal), mapped through the permutation.
   void PivotsByRow(double* d) const;
+  /// n, the order of the analysed matrix (0 before Analyze).
+  int size() const;
 
   int num_analyses() const { return num_analyses_; }
   int num_factorizations() const { return num_factorizations_; }

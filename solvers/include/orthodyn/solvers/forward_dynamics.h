@@ -18,13 +18,11 @@ ORTHODYN_EXPORT void CalcGeneralizedForces(const Model& model, const State& stat
 ORTHODYN_EXPORT void MultiplyMassMatrix(const Model& model, const Eigen::VectorXd& v,
                                         Eigen::Ref<Eigen::VectorXd> r);
 
-/// The acceleration-level right-hand sides at (x, ẋ): s_orth = −2 ṙ_kᵀ ṙ_l per body, s_joint = γ.
-/// `ws->inputs` must be bound to the state.
-ORTHODYN_EXPORT void CalcGamma(const Model& model, const State& state, Workspace* ws);
-
 /// Forward dynamics: solves Ẍ N = F + [R Λ | 0] + Gᵀμ with the constraints at acceleration level,
 /// for the model's force elements plus `extra_force` (12 nb, generalized; may be null). Writes
 /// ws->xddot, ws->mu and, if ws->options().compute_lambda, ws->Lambda. Factors once.
+/// @throws StateError if x or ẋ does not have 12 entries per body of `model` (checked every call).
+/// @throws std::invalid_argument if `extra_force` has the wrong size.
 /// @throws NumericalError if the joint-constraint matrix cannot be factored.
 ORTHODYN_EXPORT void CalcForwardDynamics(const Model& model, const State& state, Workspace* ws,
                                          const Eigen::VectorXd* extra_force = nullptr);

@@ -9,11 +9,36 @@ namespace orthodyn {
 class Model;
 struct State;
 
+/// Newton on Φ(x_{n+1}) = 0 stops at round-off, measured row by row; nothing here is in metres or
+/// kilograms, so the same options serve a watch and a crane.
+///
+/// The round-off floor of a row is what evaluating it at a correctly rounded x can miss by: a
+/// joint row Φ_i is a sum of terms whose sizes add up to about |G_i| |x| (G_i its Jacobian row,
+/// |·| entrywise; G is evaluated at x_n, and x_{n+1} differs by h u, which changes the sum only in
+/// its last digits), and rounding x and evaluating the sum make an error of a few ε |G_i| |x| —
+/// ε |G_i| |x| / |Φ_i| is the condition number of the row's evaluation times ε. So the floor is
+/// ε |G_i| |x|: in metres for rows in metres, growing with the size of the coordinates and of the
+/// joint offsets, and 2ε for the orthonormality rows r_kᵀr_l − δ_kl (entries of R are at most 1,
+/// |G_i| |x| = 2 Σ|r_k||r_l| ≤ 2). The Newton correction adds an error of about cond(K̂) ε |Φ|
+/// (K̂ the equilibrated Newton matrix), far below the floor once |Φ| is near it, so the floor is
+/// what the iteration can reach; a step converges when every row is within
+/// `newton_roundoff_factor` floors of 0, which a well-posed step reaches in a few iterations.
+///
+/// Near the floor the residual wanders instead of falling (evaluation error is not smooth), and
+/// the bound on the evaluation error of a sum of n terms is n ε rather than ε: Newton also stops
+/// when the worst row, in floors, has not fallen by a factor 4 over the last two iterations (a
+/// contraction slower than 1/2 per iteration) while it is within `newton_stagnation_factor` floors
+/// (n ≤ 32 terms per row in the built-in joints, times 2 for the rounding of x). Outside that bound
+/// a residual that stops falling is a real failure (a step too large for simplified Newton) and
+/// is reported after max_newton_iterations.
+///
+/// RATTLE conserves energy and momentum to round-off only when Φ = 0 is solved so; the defaults
+/// keep max |Φ| within a few ε of the coordinates' size.
 struct RattleOptions {
-  /// Newton on Φ(x_{n+1}) = 0 stops when max |Φ| ≤ tolerance · max(1, max |x|), or when the
-  /// residual stagnates within a small factor of that (round-off). The default is a few units of
-  /// round-off: RATTLE conserves energy and momentum to round-off only when Φ = 0 is solved so.
-  double newton_tolerance = 1e-15;
+  /// Converged when every row |Φ_i| ≤ newton_roundoff_factor · floor_i.
+  double newton_roundoff_factor = 4.0;
+  /// Stagnation accepted when every row |Φ_i| ≤ newton_stagnation_factor · floor_i.
+  double newton_stagnation_factor = 64.0;
   int max_newton_iterations = 50;
   /// Track the energy error every step (where energy is defined).
   bool track_energy = true;
@@ -39,7 +64,9 @@ class ORTHODYN_EXPORT Rattle {
   /// Advances `state` by h. `extra_force` (12 per body, generalized, e.g. joint efforts from
   /// JointSpace::AddEffort) is held constant over the step.
   ///
-  /// @throws StateError on the first step if the state does not fit the model.
+  /// @throws StateError if x or ẋ does not have 12 entries per body (every step), or, on the first
+  ///   step of a run, if the state cannot be simulated (CheckState: rotations, finite numbers).
+  /// @throws std::invalid_argument for an extra force of the wrong size or a step h ≤ 0.
   /// @throws NumericalError with the time, the iteration count, the residual and the element
   ///   with the largest residual if Newton does not converge, or if a factorization fails.
   void Step(State* state, double h, const Eigen::VectorXd* extra_force = nullptr);
@@ -53,7 +80,9 @@ class ORTHODYN_EXPORT Rattle {
 
  private:
   void FactorAt(const State& state);
-  std::string ElementWithLargestResidual() const;
+  /// The worst row of the last Newton residual, in units of its round-off floor.
+  double ResidualInFloors(int* worst_row) const;
+  std::string ElementOfResidualRow(int row) const;
 
   const Model* model_;
   RattleOptions options_;

@@ -33,6 +33,9 @@ class JointInputs;
 /// δR = Q S is fixed by them exactly (G_orth vec([Q S | 0]) = 2 S), and M₆ = Tᵀ M T is formed at
 /// R̄ itself. The solve is then exact for any R̄ near the rotations; with the split taken at
 /// R̄ᵀR̄ = I instead, the energy of a free body drifts by about 1e-15 per step.
+/// Singularity is decided on the equilibrated matrix (D^{-1/2} S D^{-1/2}, D = diag S; the
+/// augmented matrix by symmetric Ruiz scaling), so that the verdict does not depend on units or
+/// mass ratios: rows in metres and dimensionless rows sit side by side in S.
 class ORTHODYN_EXPORT TangentKktSolver {
  public:
   /// When every body's tangent inertia is positive definite, the joint rows are solved through
@@ -42,7 +45,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   TangentKktSolver(const Model& model, std::shared_ptr<const KktStructure> structure);
 
   /// Evaluates the joint Jacobians at x (`inputs` bound to x) and factors S.
-  /// @throws NumericalError at time t naming the joint whose row broke the factorization.
+  /// @throws NumericalError at time t naming the joints or the body whose rows are dependent,
+  ///   a body whose 6×6 tangent inertia cannot be factored, or CHOLMOD's failure status.
   void Factorize(const Eigen::VectorXd& x, const JointInputs& inputs, double t);
 
   /// u and the joint multipliers μ for right-hand sides r (12 per body), s_orth (6 per body, in
@@ -57,6 +61,9 @@ class ORTHODYN_EXPORT TangentKktSolver {
 
   /// out = G_joint v at the factored configuration (one entry per joint row).
   void MultiplyJointJacobian(const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out) const;
+  /// out = |G_joint| |v| entrywise at the factored configuration: with v = x, the size of the
+  /// terms that make up each joint row of Φ, which bounds its round-off.
+  void MultiplyAbsJointJacobian(const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out) const;
 
   /// G of joint j (rows × 12 per joint body) at the factored configuration.
   const Eigen::MatrixXd& joint_jacobian(int j) const { return G_[static_cast<size_t>(j)]; }
@@ -65,6 +72,11 @@ class ORTHODYN_EXPORT TangentKktSolver {
   int num_analyses() const { return cholmod_.num_analyses(); }
   int num_factorizations() const { return cholmod_.num_factorizations(); }
   const KktStructure& structure() const { return *structure_; }
+  /// Augmented path: the last Solve's ‖K₀z − b‖∞ / (‖K₀‖∞ ‖z‖∞ + ‖b‖∞) on the equilibrated
+  /// system when refinement stopped; 0 on the Schur path.
+  double last_relative_residual() const { return last_relative_residual_; }
+  /// Augmented path: refinement steps of the last Solve.
+  int last_refinement_steps() const { return last_refinement_steps_; }
 
  private:
   const Model* model_;
@@ -82,16 +94,29 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::vector<Vec6> nu_;                  // per body: tangent velocity
   mutable std::vector<Mat34> residual_;   // per body: M u − r − Gᵀμ, for RecoverLambda
   Eigen::VectorXd sigma_, mu_rhs_;        // joint rows
+  Eigen::VectorXd scale_;                 // equilibration: S rows (Schur) or K rows (augmented)
+  double t_ = 0.0;                        // time of the factored configuration, for messages
   // augmented path: (6 nb + joint rows)
   Eigen::VectorXd z_, z_rhs_, z_residual_, z_correction_;
-  double augmentation_ = 0.0;    // w
-  double regularization_ = 0.0;  // δ
+  std::vector<Eigen::MatrixXd> A_hat_;  // per joint: the equilibrated A, F A E
+  std::vector<Mat6> M6_hat_;            // per body: E M₆ E
+  double norm_K0_ = 0.0;                // ‖K₀‖∞ of the equilibrated exact matrix
+  double regularization_ = 0.0;         // δ
+  double last_relative_residual_ = 0.0;
+  int last_refinement_steps_ = 0;
 
+  // tangent_kkt_solver.cc
+  void CheckSolve(const FactorStatus& status) const;
+  // tangent_kkt_diagnosis.cc: singularity and failures, named by element
   void CheckPivots(FactorStatus* status);
   [[noreturn]] void ThrowSingular(const FactorStatus& status, double t) const;
-  void FillSchur();
-  void FillAugmented();
+  std::string ElementOfRow(int row) const;
+  // tangent_kkt_schur.cc
+  FactorStatus FillSchur();
   void SolveSchur(Eigen::VectorXd* mu);
+  // tangent_kkt_augmented.cc
+  void EquilibrateAugmented();
+  void FillAugmented();
   void SolveAugmented(Eigen::VectorXd* mu);
   void MultiplyAugmented(const Eigen::VectorXd& z, Eigen::VectorXd* y);
 };

@@ -2,18 +2,20 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "orthodyn/core/types.h"
 #include "orthodyn/export.h"
-#include "orthodyn/solvers/joint_inputs.h"
 #include "orthodyn/solvers/kkt_structure.h"
-#include "orthodyn/solvers/tangent_kkt_solver.h"
 
 namespace orthodyn {
 
 class Model;
 struct State;
+namespace internal {
+struct SolverScratch;
+}  // namespace internal
 
 /// Optional outputs, computed only when asked for (DESIGN §6).
 struct WorkspaceOptions {
@@ -29,6 +31,9 @@ class ORTHODYN_EXPORT Workspace {
   explicit Workspace(const Model& model, WorkspaceOptions options = {});
   Workspace(const Model& model, std::shared_ptr<const KktStructure> structure,
             WorkspaceOptions options = {});
+  ~Workspace();
+  Workspace(const Workspace&) = delete;
+  Workspace& operator=(const Workspace&) = delete;
 
   const Model& model() const { return *model_; }
   const WorkspaceOptions& options() const { return options_; }
@@ -40,23 +45,25 @@ class ORTHODYN_EXPORT Workspace {
   Eigen::VectorXd mu;        ///< (joint rows) joint multipliers: joint force on the bodies = Gᵀμ
   std::vector<Mat3> Lambda;  ///< (nb) orthonormality multipliers, if options().compute_lambda
 
-  // Scratch, by use.
-  Eigen::VectorXd f;           ///< (12 nb) generalized force of the force elements
-  Eigen::VectorXd rhs;         ///< (12 nb) first block of a KKT right-hand side
-  Eigen::VectorXd s_orth;      ///< (6 nb) orthonormality rows of a right-hand side
-  Eigen::VectorXd s_joint;     ///< (joint rows) joint rows of a right-hand side
-  Eigen::VectorXd phi_orth;    ///< (6 nb) orthonormality residual
-  Eigen::VectorXd phi_joint;   ///< (joint rows) joint residual
-  Eigen::VectorXd u, du;       ///< (12 nb) velocity unknowns of an integrator
-  Eigen::VectorXd x_trial;     ///< (12 nb) a trial configuration
-  Eigen::VectorXd x_factored;  ///< (12 nb) where the current factor was computed
+  /// How the joint-row system is solved ("Schur complement Cholesky (supernodal)", "augmented
+  /// quasi-definite LDLT (simplicial)", ...), for reports.
+  std::string solver_method() const;
+  int num_symbolic_analyses() const;
+  int num_numeric_factorizations() const;
+  /// The augmented path's last solve: ‖K₀z − b‖∞ / (‖K₀‖∞ ‖z‖∞ + ‖b‖∞) after refinement stopped
+  /// falling (0 on the Schur path, which does not refine).
+  double last_relative_residual() const;
+  /// Refinement steps the augmented path's last solve took.
+  int last_refinement_steps() const;
 
-  JointInputs inputs;
-  TangentKktSolver kkt;
+  /// The solvers' scratch and factor. Internal: its type is defined only inside the library.
+  internal::SolverScratch& scratch() { return *scratch_; }
+  const internal::SolverScratch& scratch() const { return *scratch_; }
 
  private:
   const Model* model_;
   WorkspaceOptions options_;
+  std::unique_ptr<internal::SolverScratch> scratch_;
 };
 
 }  // namespace orthodyn

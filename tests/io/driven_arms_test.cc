@@ -1,0 +1,49 @@
+// The shared arms driven by constant joint torques through the joint-space API: a long run whose
+// Newton solves sit at round-off for many steps, which a tolerance below round-off turned into
+// failures (the kinova failed at t = 0.53 s with max |Φ| = 1.6e-14 against a tolerance of 1e-15).
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <random>
+
+#include "io/shared_robots.h"
+#include "orthodyn/io/robot.h"
+
+namespace orthodyn {
+namespace {
+
+using testing::HaveRobots;
+using testing::kRobots;
+
+// ±1 N·m with random signs from a fixed seed, so that a failure reproduces.
+Eigen::VectorXd RandomSignTorques(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution sign(0.5);
+  Eigen::VectorXd tau(n);
+  for (int i = 0; i < n; ++i) tau(i) = sign(rng) ? 1.0 : -1.0;
+  return tau;
+}
+
+TEST(DrivenArms, ConstantTorquesForOneSecondStayOnTheManifold) {
+  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  for (const char* name : {"ur5_robot.urdf", "panda.urdf", "kinova.urdf", "z1.urdf"}) {
+    SCOPED_TRACE(name);
+    Robot robot = Robot::FromUrdfFile(kRobots / name);
+    const Eigen::VectorXd tau = RandomSignTorques(robot.num_velocities(), 2024u);
+    const double h = 1e-3;
+    for (int n = 0; n < 1000; ++n) {
+      ASSERT_NO_THROW(robot.Step(h, tau)) << "step " << n;
+    }
+    const IntegratorStats& stats = robot.stats();
+    EXPECT_NEAR(robot.time(), 1.0, 1e-12);
+    // RATTLE solves Φ = 0 to a few units of round-off of coordinates of order 1 m; 1e-9 is the
+    // acceptance bound of the issue, far above that and far below any real constraint drift.
+    EXPECT_LE(stats.max_position_residual, 1e-9);
+    std::cout << "[ INFO     ] " << name << ": " << stats.steps << " steps, "
+              << static_cast<double>(stats.newton_iterations) / static_cast<double>(stats.steps)
+              << " Newton iterations per step, max |Φ| " << stats.max_position_residual << "\n";
+  }
+}
+
+}  // namespace
+}  // namespace orthodyn
