@@ -107,11 +107,11 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   if (state->x != ws.x_factored) FactorAt(*state);
 
   const double t = state->t;
-  // Round-off floors of the joint rows (RattleOptions): ε |G_i| |x| with G and x at x_n; the
-  // floor is a scale, and x_{n+1} changes it only in its last digits. A row whose terms are all
-  // zero gets the smallest normal number, so that any residual in it counts.
+  // Round-off floors of the joint rows (RattleOptions): ε (|G_i| |x| + max(1, max |x|)) with G
+  // and x at x_n; the floor is a scale, and x_{n+1} changes it only in its last digits.
   ws.kkt.MultiplyAbsJointJacobian(state->x, ws.phi_floor);
-  ws.phi_floor = (kEpsilon * ws.phi_floor).cwiseMax(std::numeric_limits<double>::min());
+  const double coordinate_scale = std::max(1.0, MaxAbs(state->x));
+  ws.phi_floor = kEpsilon * (ws.phi_floor.array() + coordinate_scale).matrix();
 
   // First half kick and drift. Start from u = ẋ + h/2 ẍ, the solution of the KKT system at x_n
   // with right-hand side (M ẋ + h/2 f, h/2 γ); Newton corrections (0, −Φ/h) keep its first block.

@@ -16,13 +16,18 @@ struct State;
 /// joint row Φ_i is a sum of terms whose sizes add up to about |G_i| |x| (G_i its Jacobian row,
 /// |·| entrywise; G is evaluated at x_n, and x_{n+1} differs by h u, which changes the sum only in
 /// its last digits), and rounding x and evaluating the sum make an error of a few ε |G_i| |x| —
-/// ε |G_i| |x| / |Φ_i| is the condition number of the row's evaluation times ε. So the floor is
-/// ε |G_i| |x|: in metres for rows in metres, growing with the size of the coordinates and of the
-/// joint offsets, and 2ε for the orthonormality rows r_kᵀr_l − δ_kl (entries of R are at most 1,
-/// |G_i| |x| = 2 Σ|r_k||r_l| ≤ 2). The Newton correction adds an error of about cond(K̂) ε |Φ|
-/// (K̂ the equilibrated Newton matrix), far below the floor once |Φ| is near it, so the floor is
-/// what the iteration can reach; a step converges when every row is within
-/// `newton_roundoff_factor` floors of 0, which a well-posed step reaches in a few iterations.
+/// ε |G_i| |x| / |Φ_i| is the condition number of the row's evaluation times ε. A second part
+/// comes from the solves: x_{n+1} = x_n + h u, and u comes out of the KKT solve with an error of
+/// about cond(K̂) ε ‖u‖ spread over all its entries (K̂ the equilibrated matrix, cond of order 1
+/// to 100 for sane mechanisms), so a row whose own terms vanish (a ball joint at a body's origin
+/// on the world's origin: Φ = a) still sees an error of the size of the coordinates' round-off,
+/// ε max(1, max |x|), lengths in the model's unit. So the floor of a joint row is
+/// ε (|G_i| |x| + max(1, max |x|)): in metres for rows in metres, growing with the size of the
+/// coordinates and of the joint offsets; and 2ε for the orthonormality rows r_kᵀr_l − δ_kl
+/// (entries of R are at most 1, |G_i| |x| = 2 Σ|r_k||r_l| ≤ 2). The Newton correction itself adds
+/// about cond(K̂) ε |Φ|, far below the floor once |Φ| is near it, so the floor is what the
+/// iteration can reach; a step converges when every row is within `newton_roundoff_factor`
+/// floors of 0, which a well-posed step reaches in a few iterations.
 ///
 /// Near the floor the residual wanders instead of falling (evaluation error is not smooth), and
 /// the bound on the evaluation error of a sum of n terms is n ε rather than ε: Newton also stops
