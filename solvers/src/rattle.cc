@@ -130,6 +130,10 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   double residual = 0.0;  // max |Φ|
   // The worst row in units of its floor, now and one and two iterations ago.
   double in_floors = 0.0, one_ago = 0.0, two_ago = 0.0;
+  // Simplified Newton contracts the error by ρ per iteration (ρ grows with h |ω|, since the matrix
+  // is the one at x_n); with evaluation noise e per iteration the error then settles at
+  // e / (1 − ρ), not at e. ρ is measured where the residual is far above the floors.
+  double contraction = 0.0;
   int worst_row = 0;
   for (;;) {
     ws.x_trial = state->x;
@@ -142,9 +146,12 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
     one_ago = in_floors;
     in_floors = ResidualInFloors(&worst_row);
     if (in_floors <= options_.newton_roundoff_factor) break;
+    if (iterations >= 1 && one_ago > 1e3 * options_.newton_stagnation_factor) {
+      contraction = std::max(contraction, std::min(in_floors / one_ago, 0.99));
+    }
     // Near the floor the residual stops falling; within the bound that is round-off, not failure.
     if (iterations >= 2 && in_floors > 0.25 * two_ago &&
-        in_floors <= options_.newton_stagnation_factor) {
+        in_floors <= options_.newton_stagnation_factor / (1.0 - contraction)) {
       break;
     }
     if (iterations == options_.max_newton_iterations || !std::isfinite(in_floors)) {

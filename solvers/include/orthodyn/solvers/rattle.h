@@ -33,7 +33,10 @@ struct State;
 /// the bound on the evaluation error of a sum of n terms is n ε rather than ε: Newton also stops
 /// when the worst row, in floors, has not fallen by a factor 4 over the last two iterations (a
 /// contraction slower than 1/2 per iteration) while it is within `newton_stagnation_factor` floors
-/// (n ≤ 32 terms per row in the built-in joints, times 2 for the rounding of x). Outside that bound
+/// (n ≤ 32 terms per row in the built-in joints, times 2 for the rounding of x), divided by
+/// 1 − ρ, where ρ is the contraction per iteration measured while the residual was far above the
+/// floor: an iteration that removes only 1 − ρ of the error per step settles at noise / (1 − ρ)
+/// (a fast-spinning light link, h |ω| ≈ 0.6, gives ρ ≈ 0.5 and needs it). Outside that bound
 /// a residual that stops falling is a real failure (a step too large for simplified Newton) and
 /// is reported after max_newton_iterations.
 ///
