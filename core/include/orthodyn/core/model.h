@@ -29,11 +29,20 @@ class ORTHODYN_EXPORT Model {
   int num_coordinates() const { return kBodyCoords * num_bodies(); }
   /// Σ joint rows (the orthonormality rows, 6 per body, come on top).
   int num_joint_rows() const { return num_joint_rows_; }
-  const Body& body(BodyIndex b) const { return bodies_[static_cast<size_t>(b.value())]; }
-  const Joint& joint(JointIndex j) const { return *joints_[static_cast<size_t>(j.value())]; }
   /// Σ num_positions() over all joints: the size of State::reference_positions. Joint j's
   /// positions start at joint(j).position_slot().
   int num_joint_positions() const { return num_joint_positions_; }
+  /// @throws std::out_of_range naming the index and the number of bodies (kWorld is no body).
+  const Body& body(BodyIndex b) const {
+    // One compare, negative indices included: cheap enough for the stepping loop.
+    if (static_cast<size_t>(b.value()) >= bodies_.size()) ThrowBodyIndexOutOfRange(b.value());
+    return bodies_[static_cast<size_t>(b.value())];
+  }
+  /// @throws std::out_of_range naming the index and the number of joints.
+  const Joint& joint(JointIndex j) const {
+    if (static_cast<size_t>(j.value()) >= joints_.size()) ThrowJointIndexOutOfRange(j.value());
+    return *joints_[static_cast<size_t>(j.value())];
+  }
   /// First row of joint j among the joint rows.
   int joint_row_offset(JointIndex j) const { return row_offsets_[static_cast<size_t>(j.value())]; }
   const std::vector<std::unique_ptr<ForceElement>>& force_elements() const { return forces_; }
@@ -50,6 +59,8 @@ class ORTHODYN_EXPORT Model {
  private:
   friend class ModelBuilder;
   Model();
+  [[noreturn]] void ThrowBodyIndexOutOfRange(int b) const;
+  [[noreturn]] void ThrowJointIndexOutOfRange(int j) const;
 
   std::vector<Body> bodies_;
   std::vector<std::unique_ptr<Joint>> joints_;
@@ -91,7 +102,7 @@ class ORTHODYN_EXPORT ModelBuilder {
   std::optional<JointIndex> FindJoint(std::string_view name) const;
   int num_bodies() const;
   int num_joints() const;
-  /// @pre b and j index a body / joint added so far.
+  /// @throws std::out_of_range for an index not added so far.
   const Body& body(BodyIndex b) const;
   const Joint& joint(JointIndex j) const;
   ///@}
