@@ -89,7 +89,6 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
   const Model& model = *model_;
   internal::CheckStateSizes(model, *state, "Rattle::Step()");
   internal::CheckExtraForceSize(model, extra_force, "Rattle::Step()");
-  internal::SolverScratch& ws = ws_.scratch();
   if (!started_) {
     CheckState(model, *state);
     if (options_.track_energy) {
@@ -103,6 +102,35 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
     throw std::invalid_argument(
         fmt::format("Rattle::Step(): step size must be positive, got {}", h));
   }
+  AdvanceBy(state, h, extra_force, 0);
+}
+
+void Rattle::AdvanceBy(State* state, double h, const Eigen::VectorXd* extra_force, int halvings) {
+  NewtonFailure failure;
+  if (TryStep(state, h, extra_force, &failure)) return;
+  // The state is still the one at the start of the step. Simplified Newton contracts more slowly
+  // the farther the step turns the bodies (its matrix is the one at x_n), so two half steps
+  // converge where one did not; they are RATTLE steps too, and more accurate.
+  ++stats_.rejected_steps;
+  if (halvings == options_.max_step_halvings) {
+    throw NumericalError(
+        fmt::format("t = {:.6g}: RATTLE: Newton on the position constraints did not converge in "
+                    "{} iterations (max |Φ| = {:.3g}; worst row at {}: {:.3g} times its "
+                    "round-off floor {:.3g}, tolerance {:g} floors) at h = {:.3g}, the step halved {} "
+                    "times; try a smaller step",
+                    failure.t, failure.iterations, failure.residual, failure.element,
+                    failure.in_floors, failure.floor, options_.newton_roundoff_factor, h,
+                    halvings),
+        failure.t, failure.element, failure.iterations, failure.residual);
+  }
+  AdvanceBy(state, 0.5 * h, extra_force, halvings + 1);
+  AdvanceBy(state, 0.5 * h, extra_force, halvings + 1);
+}
+
+bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
+                     NewtonFailure* failure) {
+  const Model& model = *model_;
+  internal::SolverScratch& ws = ws_.scratch();
   // The factor is reused from the previous step unless the caller moved the state.
   if (state->x != ws.x_factored) FactorAt(*state);
 
@@ -155,17 +183,15 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
       break;
     }
     if (iterations == options_.max_newton_iterations || !std::isfinite(in_floors)) {
-      const std::string element = ElementOfResidualRow(worst_row);
-      const double floor = worst_row < ws.phi_orth.size()
-                               ? kOrthonormalityFloor
-                               : ws.phi_floor(worst_row - ws.phi_orth.size());
-      throw NumericalError(
-          fmt::format(
-              "t = {:.6g}: RATTLE: Newton on the position constraints did not converge in "
-              "{} iterations (max |Φ| = {:.3g}; worst row at {}: {:.3g} times its round-off "
-              "floor {:.3g}, tolerance {:g} floors); try a smaller step",
-              t, iterations, residual, element, in_floors, floor, options_.newton_roundoff_factor),
-          t, element, iterations, residual);
+      failure->t = t;
+      failure->iterations = iterations;
+      failure->residual = residual;
+      failure->in_floors = in_floors;
+      failure->element = ElementOfResidualRow(worst_row);
+      failure->floor = worst_row < ws.phi_orth.size()
+                           ? kOrthonormalityFloor
+                           : ws.phi_floor(worst_row - ws.phi_orth.size());
+      return false;
     }
     ws.s_orth = (-1.0 / h) * ws.phi_orth;
     ws.s_joint = (-1.0 / h) * ws.phi_joint;
@@ -210,6 +236,7 @@ void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
     stats_.max_energy_error =
         std::max(stats_.max_energy_error, std::abs(E - stats_.initial_energy));
   }
+  return true;
 }
 
 }  // namespace orthodyn

@@ -154,11 +154,12 @@ TEST(CliSimulate, DampersAreInTheEnergyBalance) {
 
 TEST(CliSimulate, NumericalFailureExitsWith3AndKeepsTheRows) {
   ORTHODYN_SKIP_WITHOUT_ROBOTS();
-  // 500 rad/s on the last joint with 10 ms steps: a rotation by 5 rad per step, for which the
-  // position constraints of the step (RᵀR = I after the drift) have no solution
+  // 10⁵ rad/s on the last joint with 10 ms steps: a rotation by 1000 rad per step, and still by
+  // 16 rad per step after RATTLE's six halvings, for which the position constraints of the step
+  // (RᵀR = I after the drift) have no solution
   const std::filesystem::path out = TempPath(".csv");
   const Result r = RunCli({"simulate", (kRobots / "ur5_robot.urdf").string(), "--dt", "0.01",
-                           "--v0", "0 0 0 0 0 500", "--out", out.string()});
+                           "--v0", "0 0 0 0 0 100000", "--out", out.string()});
   EXPECT_EQ(r.status, 3) << r.err;
   const std::vector<std::string> err = r.err_lines();
   ASSERT_EQ(err.size(), 1u) << r.err;

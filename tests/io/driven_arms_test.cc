@@ -1,9 +1,9 @@
 // The shared arms driven by constant joint torques through the joint-space API: a long run whose
 // Newton solves sit at round-off for many steps, which a tolerance below round-off turned into
-// failures. The kinova is not here: its wrist (j2s6s200_link_6) spins up to about 700 rad/s by
-// t = 0.5 s under 1 N·m, h |ω| ≈ 0.7 rad per 1 ms step, and simplified Newton (matrix at x_n)
-// then contracts too slowly to converge in 50 iterations; that is a step-size limit, not
-// round-off, and needs substeps or a Newton matrix at x_{n+1}.
+// failures. The kinova's wrist (j2s6s200_link_6) spins up to about 700 rad/s by t = 0.5 s under
+// 1 N·m, h |ω| ≈ 0.7 rad per 1 ms step, where simplified Newton (matrix at x_n) contracts too
+// slowly to converge in 50 iterations: RATTLE rejects such a step and takes it in halves, which
+// the test reports.
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -29,7 +29,7 @@ Eigen::VectorXd RandomSignTorques(int n, unsigned seed) {
 
 TEST(DrivenArms, ConstantTorquesForOneSecondStayOnTheManifold) {
   if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
-  for (const char* name : {"ur5_robot.urdf", "panda.urdf", "z1.urdf"}) {
+  for (const char* name : {"ur5_robot.urdf", "panda.urdf", "kinova.urdf", "z1.urdf"}) {
     SCOPED_TRACE(name);
     Robot robot = Robot::FromUrdfFile(kRobots / name);
     const Eigen::VectorXd tau = RandomSignTorques(robot.num_velocities(), 2024u);
@@ -44,7 +44,8 @@ TEST(DrivenArms, ConstantTorquesForOneSecondStayOnTheManifold) {
     EXPECT_LE(stats.max_position_residual, 1e-9);
     std::cout << "[ INFO     ] " << name << ": " << stats.steps << " steps, "
               << static_cast<double>(stats.newton_iterations) / static_cast<double>(stats.steps)
-              << " Newton iterations per step, max |Φ| " << stats.max_position_residual << "\n";
+              << " Newton iterations per step, " << stats.rejected_steps
+              << " steps rejected and halved, max |Φ| " << stats.max_position_residual << "\n";
   }
 }
 

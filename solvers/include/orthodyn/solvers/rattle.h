@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 #include "orthodyn/export.h"
 #include "orthodyn/solvers/integrator_stats.h"
 #include "orthodyn/solvers/workspace.h"
@@ -48,6 +50,9 @@ struct RattleOptions {
   /// Stagnation accepted when every row |Φ_i| ≤ newton_stagnation_factor · floor_i.
   double newton_stagnation_factor = 64.0;
   int max_newton_iterations = 50;
+  /// A step whose Newton iteration does not converge is rejected (the state is left as it was)
+  /// and taken as two half steps, down to h / 2^max_step_halvings; only then Step throws.
+  int max_step_halvings = 6;
   /// Track the energy error every step (where energy is defined).
   bool track_energy = true;
 };
@@ -75,8 +80,12 @@ class ORTHODYN_EXPORT Rattle {
   /// @throws StateError if x or ẋ does not have 12 entries per body (every step), or, on the first
   ///   step of a run, if the state cannot be simulated (CheckState: rotations, finite numbers).
   /// @throws std::invalid_argument for an extra force of the wrong size or a step h ≤ 0.
+  /// A step whose Newton iteration does not converge in max_newton_iterations is rejected and
+  /// retried as two half steps (counted in stats().rejected_steps), at most max_step_halvings
+  /// times over.
   /// @throws NumericalError with the time, the iteration count, the residual and the element
-  ///   with the largest residual if Newton does not converge, or if a factorization fails.
+  ///   with the largest residual if Newton does not converge even at the smallest step, or if a
+  ///   factorization fails; the state is then the last one reached.
   void Step(State* state, double h, const Eigen::VectorXd* extra_force = nullptr);
 
   /// Starts a new run from whatever state the next Step gets: clears the stats and the initial
@@ -87,6 +96,16 @@ class ORTHODYN_EXPORT Rattle {
   Workspace& workspace() { return ws_; }
 
  private:
+  struct NewtonFailure {
+    double t = 0.0;
+    int iterations = 0;
+    double residual = 0.0, in_floors = 0.0, floor = 0.0;
+    std::string element;
+  };
+  void AdvanceBy(State* state, double h, const Eigen::VectorXd* extra_force, int halvings);
+  /// One RATTLE step; false, with the state untouched, when Newton does not converge.
+  bool TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
+               NewtonFailure* failure);
   void FactorAt(const State& state);
   /// The worst row of the last Newton residual, in units of its round-off floor.
   double ResidualInFloors(int* worst_row) const;
