@@ -1,6 +1,6 @@
 // The example acme.screw plugin, loaded from its shared library: derivatives against finite
-// differences at random admissible states, joint coordinates, and the nut on a vertical screw
-// against the one-degree-of-freedom closed form.
+// differences at random admissible states, joint coordinates, the nut on a vertical screw against
+// the one-degree-of-freedom closed form, and a nut spun over several turns.
 
 #include <fmt/format.h>
 #include <gmock/gmock.h>
@@ -10,8 +10,10 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "orthodyn/core/error.h"
+#include "orthodyn/core/joint_space.h"
 #include "orthodyn/core/math.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
@@ -142,7 +144,8 @@ Admissible RandomAdmissible(std::mt19937& rng, const JointSpec& spec, double pit
   const Vec3 a_P = world ? Vec3::Zero() : testing::RandomVector(rng, 1.0);
   s.omega_P = world ? Vec3::Zero() : testing::RandomVector(rng, 1.0);
   const Vec3 v_P = world ? Vec3::Zero() : testing::RandomVector(rng, 1.0);
-  s.theta = 2.5 * uniform(rng);  // inside |θ| < π, where the screw row is valid
+  // Inside |θ| < π: a joint outside a model has no reference angle and reads the principal value.
+  s.theta = 2.5 * uniform(rng);
   s.thetadot = 2.0 * uniform(rng);
 
   const Mat3 R_PJ = spec.X_PJ.leftCols<3>(), R_CJ = spec.X_CJ.leftCols<3>();
@@ -344,14 +347,18 @@ TEST(ScrewJoint, RejectsABadSpecNamingTheJoint) {
   missing.attributes.clear();
   EXPECT_THAT([&] { create(missing); },
               ThrowsMessage<ModelError>(AllOf(HasSubstr("screw_joint_test: joint 'thread'"),
-                                              HasSubstr("'pitch' is missing"))));
-  for (const char* text : {"abc", "", "0.01m", "nan", "inf"}) {
+                                              HasSubstr("missing attribute 'pitch'"))));
+  const std::pair<const char*, const char*> bad_pitches[] = {
+      {"abc", "not a number"}, {"", "not a number"},  {"0.01m", "not a number"},
+      {"nan", "not finite"},   {"inf", "not finite"},
+  };
+  for (const auto& [text, what] : bad_pitches) {
     JointSpec bad = ScrewSpec(0.01, Mat34::Identity(), Mat34::Identity());
     bad.attributes["pitch"] = text;
     EXPECT_THAT([&] { create(bad); },
-                ThrowsMessage<ModelError>(AllOf(HasSubstr("joint 'thread'"),
+                ThrowsMessage<ModelError>(AllOf(HasSubstr("screw_joint_test: joint 'thread'"),
                                                 HasSubstr("'pitch' = '" + std::string(text) + "'"),
-                                                HasSubstr("not a finite number"))))
+                                                HasSubstr(what))))
         << text;
   }
   JointSpec spaced = ScrewSpec(0.01, Mat34::Identity(), Mat34::Identity());
@@ -362,7 +369,7 @@ TEST(ScrewJoint, RejectsABadSpecNamingTheJoint) {
   three.bodies.push_back(BodyIndex(2));
   EXPECT_THAT([&] { create(three); },
               ThrowsMessage<ModelError>(
-                  AllOf(HasSubstr("joint 'thread'"), HasSubstr("expected 2 bodies"))));
+                  AllOf(HasSubstr("joint 'thread'"), HasSubstr("expected exactly 2 bodies"))));
   JointSpec tilted = ScrewSpec(0.01, Mat34::Identity(), Mat34::Identity());
   tilted.axis = Vec3::UnitX();
   EXPECT_THAT([&] { create(tilted); },
@@ -371,7 +378,8 @@ TEST(ScrewJoint, RejectsABadSpecNamingTheJoint) {
   JointSpec sheared = ScrewSpec(0.01, Mat34::Identity(), Mat34::Identity());
   sheared.X_CJ(0, 1) = 0.1;
   EXPECT_THAT([&] { create(sheared); },
-              ThrowsMessage<ModelError>(AllOf(HasSubstr("joint 'thread'"), HasSubstr("X_CJ"))));
+              ThrowsMessage<ModelError>(AllOf(HasSubstr("joint 'thread'"), HasSubstr("X_CJ"),
+                                              HasSubstr("not orthonormal"))));
 }
 
 // (c) A nut on a vertical screw fixed to the world. Lead k = pitch / 2π; the nut (mass m, axial
@@ -390,12 +398,12 @@ struct Nut {
     return -kMass * kGravity * k * k / (kMass * k * k + kIz);
   }
 
-  Nut() {
+  explicit Nut(double gravity = kGravity) {
     ModelBuilder builder;
     body = builder.AddBody(Body("nut", kMass, Vec3::Zero(), Vec3(kIx, kIx, kIz).asDiagonal()));
     builder.AddJoint(
         Registry().Create(ScrewSpec(kPitch, Mat34::Identity(), Mat34::Identity(), kWorld, body)));
-    builder.SetGravity(Vec3(0.0, 0.0, -kGravity));
+    builder.SetGravity(Vec3(0.0, 0.0, -gravity));
     model = std::make_unique<Model>(std::move(builder).Build());
   }
   // At rest at angle θ0, on the thread: z0 = k θ0.
@@ -452,7 +460,7 @@ TEST(ScrewJoint, RattleKeepsTheNutOnTheThread) {
     ASSERT_LE(std::abs(R(2, 2) - 1.0), 1e-10) << "step " << n;
   }
   EXPECT_LE(rattle.stats().max_position_residual, 1e-10);
-  // It fell and turned, within the range where the screw row is valid.
+  // It fell and turned, within half a turn, where the atan2 above reads θ without counting turns.
   EXPECT_LT(theta, -1.0);
   EXPECT_GT(theta, -0.5 * kTwoPi);
   // The motion itself: constant acceleration z = ½ z̈ t². RATTLE is second order in maximal
@@ -463,6 +471,55 @@ TEST(ScrewJoint, RattleKeepsTheNutOnTheThread) {
   // released at h = 1e-3.
   EXPECT_TRUE(rattle.stats().energy_defined);
   EXPECT_LE(rattle.stats().max_energy_error, 1e-5 * Nut::kMass * Nut::kGravity * std::abs(z_exact));
+}
+
+// A nut spun on the screw without gravity turns uniformly, θ = θ̇₀ t, and advances z = k θ. Over
+// three turns the screw row must follow θ through ±π and beyond: with the principal value of atan2
+// it pulled the nut back by one pitch at every half turn. θ is read through JointSpace (the joint's
+// unwrapped coordinate) and checked against turns counted here from R alone.
+TEST(ScrewJoint, AdvancesOnePitchPerTurnOverThreeTurns) {
+  const Nut nut(/*gravity=*/0.0);
+  const Model& model = *nut.model;
+  const JointSpace space(model);
+  State state(model);
+  const double thetadot0 = kTwoPi;  // one turn per second
+  space.SetState(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, thetadot0), &state);
+  Rattle rattle(model);
+  JointInputs inputs(model);
+  Eigen::VectorXd phi(model.num_joint_rows()), q;
+  const double h = 1e-3;
+  const int steps = 3000;  // 3 s: three turns
+  const double k = Nut::Lead();
+  int turns = 0;  // counted here from R alone
+  double previous = 0.0;
+  for (int n = 0; n < steps; ++n) {
+    rattle.Step(&state, h);
+    inputs.Bind(state.x, nullptr, state.t, &state.reference_positions);
+    CalcJointResiduals(model, inputs, phi);
+    ASSERT_LE(phi.cwiseAbs().maxCoeff(), 1e-12) << "step " << n;
+    space.GetPositions(state, &q);
+    // Each step turns by θ̇₀ h ≈ 0.006 rad, far below π: a jump of the principal value by ≈ 2π is a
+    // turn.
+    const Mat3 R = state.R(nut.body);
+    const double principal = std::atan2(R(1, 0), R(0, 0));
+    if (principal - previous < -0.5 * kTwoPi) ++turns;
+    if (principal - previous > 0.5 * kTwoPi) --turns;
+    previous = principal;
+    const double theta_counted = principal + kTwoPi * turns;
+    // Both are the same atan2 plus whole turns, up to round-off: a few ε |θ| ≲ 1e-14.
+    ASSERT_NEAR(q[0], theta_counted, 1e-13) << "step " << n;
+    // z − k θ is Φ5 for these frames.
+    ASSERT_NEAR(state.a(nut.body).z(), k * q[0], 1e-12) << "step " << n;
+    ASSERT_LE(state.a(nut.body).head<2>().norm(), 1e-12) << "step " << n;
+  }
+  EXPECT_LE(rattle.stats().max_position_residual, 1e-12);
+  // Three turns and three pitches. RATTLE is second order: the rate θ̇ is off by O((θ̇₀ h)²)
+  // relative, (θ̇₀ h)² ≈ 4e-5, so after θ ≈ 19 rad the angle is within ≈ 19 · 4e-5 ≈ 7e-4 rad (it
+  // is off by 1.2e-4, about (θ̇₀ h)² / 6 relative).
+  const double theta_end = 3.0 * kTwoPi;
+  const double tolerance = theta_end * (thetadot0 * h) * (thetadot0 * h);
+  EXPECT_NEAR(q[0], theta_end, tolerance);
+  EXPECT_NEAR(state.a(nut.body).z(), 3.0 * Nut::kPitch, k * tolerance);
 }
 
 }  // namespace
