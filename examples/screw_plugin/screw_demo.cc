@@ -6,8 +6,9 @@
 // The nut (a 0.5 kg steel ring, outer radius 40 mm, bore 10 mm, height 13.5 mm) sits on an M20
 // coarse thread (pitch 2.5 mm per turn) along the world z axis, starting at rest. Without friction
 // the thread back-drives: with lead k = pitch / 2π the nut falls with the constant acceleration
-// z̈ = −m g k² / (m k² + I_z) while θ = z / k. Over 1 s it turns by about −2.3 rad (the screw row
-// is valid for |θ| < π) and falls by about 0.9 mm.
+// z̈ = −m g k² / (m k² + I_z) while θ = z / k. Over 3 s it turns by about −20.7 rad (3.3 turns:
+// the joint angle is continuous over turns, read nearest the last step's value that RATTLE keeps in
+// State::reference_positions) and falls by about 8.2 mm, one pitch per turn.
 //
 // Prints CSV: t, θ (the joint coordinate), the axial position z of the nut, the closed-form z, and
 // the largest constraint residual so far (RATTLE's max |Φ| over joint and orthonormality rows).
@@ -39,8 +40,8 @@ constexpr double kHeight = 0.0135;     // m
 constexpr double kPitch = 0.0025;      // m per turn (M20 coarse)
 constexpr double kGravity = 9.81;      // m/s²
 constexpr double kStep = 1e-3;         // s
-constexpr int kSteps = 1000;           // 1 s
-constexpr int kPrintEvery = 10;
+constexpr int kSteps = 3000;           // 3 s
+constexpr int kPrintEvery = 30;
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
 }  // namespace
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
     for (int n = 0; n <= kSteps; ++n) {
       if (n > 0) rattle.Step(&state, kStep);
       if (n % kPrintEvery != 0) continue;
-      inputs.Bind(state.x, nullptr, state.t);
+      inputs.Bind(state.x, nullptr, state.t, &state.reference_positions);  // θ over turns
       thread.CalcPositions(inputs.input(0), theta);
       fmt::print("{:.3f},{:.12f},{:.12e},{:.12e},{:.3e}\n", state.t, theta[0], state.a(nut).z(),
                  0.5 * zddot * state.t * state.t + 0.0,  // + 0.0: no "-0"
