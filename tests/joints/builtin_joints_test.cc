@@ -123,7 +123,8 @@ TEST(BuiltinJointRegistry, RegistersEveryBuiltin) {
   EXPECT_THAT(registry.types(),
               ::testing::UnorderedElementsAre("revolute", "continuous", "prismatic", "spherical",
                                               "universal", "cylindrical", "planar", "weld", "fixed",
-                                              "distance", "point_on_line", "point_in_plane"));
+                                              "distance", "point_on_line", "point_in_plane",
+                                              "coupling"));
 }
 
 TEST(BuiltinJointRegistry, RowsAndCoordinatesPerType) {

@@ -3,6 +3,7 @@
 
 #include <dlfcn.h>
 #include <gmock/gmock.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -41,9 +42,11 @@ std::string LoadError(JointRegistry* registry, const std::string& path) {
   return {};
 }
 
-TEST(PluginLoader, AbiVersionStartsAtOne) {
-  EXPECT_EQ(ORTHODYN_PLUGIN_ABI_VERSION, 1);
-  EXPECT_EQ(kPluginAbiVersion, 1u);
+// Version 2: JointInput gained reference_positions and Joint IsAngle() and
+// velocities_are_position_rates() (continuous joint angles). A change of either must bump it.
+TEST(PluginLoader, AbiVersionIsTheContinuousAnglesInterface) {
+  EXPECT_EQ(ORTHODYN_PLUGIN_ABI_VERSION, 2);
+  EXPECT_EQ(kPluginAbiVersion, 2u);
 }
 
 TEST(PluginLoader, LoadsTheScrewPluginAndCreatesItsJoint) {
@@ -114,7 +117,9 @@ TEST(PluginLoader, APluginBuiltAgainstAnotherInterfaceVersionIsRefused) {
   EXPECT_THAT(
       message,
       AllOf(HasSubstr(FileName(kWrongAbi)),
-            HasSubstr("built against plugin interface version 999, this orthodyn expects 1")));
+            HasSubstr(fmt::format("built against plugin interface version 999, this orthodyn "
+                                              "expects {}",
+                                              kPluginAbiVersion))));
   EXPECT_THAT(message, AllOf(Not(HasSubstr("cannot open")), Not(HasSubstr("no entry point")),
                              Not(HasSubstr("registration failed"))));
   // The entry point refused before registering anything.
@@ -156,7 +161,9 @@ TEST_F(EntryPoint, ReturnsItsOwnVersionOnMismatchAndRegistersNothing) {
   JointRegistry registry;
   EXPECT_EQ(entry(&registry, kPluginAbiVersion + 1, error_.data(), error_.size()),
             static_cast<int>(kPluginAbiVersion));
-  EXPECT_THAT(std::string(error_.data()), HasSubstr("interface version 1, loader expects 2"));
+  EXPECT_THAT(std::string(error_.data()),
+              HasSubstr(fmt::format("interface version {}, loader expects {}", kPluginAbiVersion,
+                                    kPluginAbiVersion + 1)));
   EXPECT_TRUE(registry.types().empty());
 }
 
