@@ -240,6 +240,7 @@ struct Robot::Impl {
     if (gravity_valid) return;
     scratch.t = state.t;
     scratch.x = state.x;
+    scratch.reference_positions = state.reference_positions;  // the same angles, turns and all
     scratch.xdot.setZero();
     CalcBias(scratch, &gravity_term);
     gravity_valid = true;
@@ -485,6 +486,7 @@ void Robot::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const B
   impl_->Place(q, v, &impl_->scratch);
   impl_->state.x = impl_->scratch.x;
   impl_->state.xdot = impl_->scratch.xdot;
+  impl_->state.reference_positions = impl_->scratch.reference_positions;
   impl_->StartRun(t);
 }
 

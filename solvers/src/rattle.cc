@@ -182,7 +182,14 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
         in_floors <= options_.newton_stagnation_factor / (1.0 - contraction)) {
       break;
     }
-    if (iterations == options_.max_newton_iterations || !std::isfinite(in_floors)) {
+    // At a measured contraction ρ the floor is ln(target / residual) / ln ρ iterations away; a
+    // step that cannot get there within the limit is rejected now rather than after it.
+    const bool hopeless =
+        iterations >= 3 && contraction > 0.0 &&
+        iterations + std::log(options_.newton_roundoff_factor / in_floors) /
+                std::log(contraction) >
+            options_.max_newton_iterations;
+    if (iterations == options_.max_newton_iterations || hopeless || !std::isfinite(in_floors)) {
       failure->t = t;
       failure->iterations = iterations;
       failure->residual = residual;

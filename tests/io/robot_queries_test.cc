@@ -178,9 +178,9 @@ TEST_P(RobotQueries, MatchTheJointSpaceReference) {
   for (int trial = 0; trial < kStates; ++trial) {
     const Sample s = Draw(&rng);
     Place(s);
-    // angles are read back modulo 2π (joint limits may span more than a turn)
+    // angles are continuous: q comes back as set, even where limits span more than a turn
     for (int k = 0; k < robot_->num_positions(); ++k) {
-      ASSERT_LE(std::abs(std::remainder(robot_->q()(k) - s.w(k), 2.0 * M_PI)), 1e-12) << k;
+      ASSERT_LE(std::abs(robot_->q()(k) - s.w(k)), 1e-12 * (1.0 + std::abs(s.w(k)))) << k;
     }
     ASSERT_LE((robot_->v() - s.wdot).norm(), 1e-12);
     const int nu = robot_->num_dofs();
