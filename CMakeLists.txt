@@ -11,6 +11,8 @@ option(ORTHODYN_BUILD_EXAMPLES "Build the example programs" ${ORTHODYN_IS_TOP_LE
 option(ORTHODYN_WERROR "Treat warnings in orthodyn's own targets as errors" OFF)
 option(ORTHODYN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ORTHODYN_BUILD_FUZZER "Build the URDF fuzzer (libFuzzer, Clang) and instrument for it" OFF)
+option(ORTHODYN_PRECOMPILE_HEADERS "Precompile Eigen, fmt and GoogleTest for the library and tests" ON)
+option(ORTHODYN_UNITY_BUILD "Compile each test executable's sources as one unit (UNITY_BUILD)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,7 +20,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_CXX_VISIBILITY_PRESET hidden)
 set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# A default build type only for our own build: a parent project's choice, even an empty one, is
+# its own.
+if(ORTHODYN_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
@@ -27,6 +31,10 @@ include(GNUInstallDirs)
 include(GenerateExportHeader)
 include(CMakePackageConfigHelpers)
 include(OrthodynWarnings)
+include(OrthodynPrecompiledHeaders)
+include(OrthodynRoom)
+include(OrthodynInstallRpath)
+include(orthodynJointPlugin)
 
 if(ORTHODYN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -47,18 +55,18 @@ find_package(fmt REQUIRED)
 find_package(urdfdom REQUIRED)
 
 # One shared library: plugins derive from classes it exports (DESIGN §7, STYLE "dlopen plugins").
+# Its objects come from the rooms (cmake/OrthodynRoom.cmake), each an OBJECT library that sees only
+# the rooms before it: core <- joints <- solvers <- io.
 add_library(orthodyn SHARED)
 add_library(orthodyn::orthodyn ALIAS orthodyn)
 set_target_properties(orthodyn PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-                                          EXPORT_NAME orthodyn)
+                                          EXPORT_NAME orthodyn LINKER_LANGUAGE CXX)
 generate_export_header(orthodyn BASE_NAME ORTHODYN
                        EXPORT_FILE_NAME ${PROJECT_BINARY_DIR}/generated/orthodyn/export.h)
 target_include_directories(orthodyn PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(orthodyn
-  PUBLIC Eigen3::Eigen fmt::fmt
-  PRIVATE SuiteSparse::CHOLMOD ${CMAKE_DL_LIBS})
+target_link_libraries(orthodyn PUBLIC Eigen3::Eigen fmt::fmt)
 orthodyn_set_warnings(orthodyn)
 
 add_subdirectory(core)
@@ -72,11 +80,17 @@ install(TARGETS orthodyn EXPORT orthodynTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_BINARY_DIR}/generated/orthodyn/export.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/orthodyn)
-foreach(room core joints solvers io)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${room}/include/orthodyn)
-    install(DIRECTORY ${room}/include/orthodyn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  endif()
-endforeach()
+
+# orthodyn::testing, the joint conformance suite for plugin authors (joints/testing); it needs
+# GoogleTest, so it exists only where GoogleTest does.
+if(ORTHODYN_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+else()
+  find_package(GTest QUIET)
+endif()
+if(TARGET GTest::gtest)
+  add_subdirectory(joints/testing)
+endif()
 
 set(ORTHODYN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/orthodyn)
 install(EXPORT orthodynTargets NAMESPACE orthodyn:: DESTINATION ${ORTHODYN_CMAKE_DIR})
@@ -86,7 +100,8 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/orthodynConfigVersion.cma
   COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/orthodynConfig.cmake
               ${PROJECT_BINARY_DIR}/orthodynConfigVersion.cmake
-              cmake/FindCHOLMOD.cmake
+              cmake/orthodynJointPlugin.cmake
+              cmake/orthodyn_plugin_exports.map
         DESTINATION ${ORTHODYN_CMAKE_DIR})
 
 if(ORTHODYN_BUILD_EXAMPLES)

@@ -1,6 +1,5 @@
-target_include_directories(orthodyn PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_sources(orthodyn PRIVATE
+# core/: sees its own headers, the generated orthodyn/export.h, Eigen and fmt, nothing else.
+orthodyn_add_room(core SOURCES
   src/body.cc
   src/error.cc
   src/force_element.cc
@@ -11,3 +10,5 @@ target_sources(orthodyn PRIVATE
   src/math.cc
   src/model.cc
   src/state.cc)
+target_include_directories(orthodyn_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+target_link_libraries(orthodyn_core PUBLIC Eigen3::Eigen fmt::fmt)

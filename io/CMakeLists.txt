@@ -1,8 +1,7 @@
-# io/: URDF through urdfdom (DESIGN §7). urdfdom, console_bridge and tinyxml stay private: no
-# public orthodyn header includes them, so consumers of orthodyn need none of them.
-target_include_directories(orthodyn PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_sources(orthodyn PRIVATE
+# io/: URDF through urdfdom (DESIGN §7) and Robot; sees every room. urdfdom, console_bridge and
+# tinyxml stay private: no public orthodyn header includes them, so consumers of orthodyn need none
+# of them.
+orthodyn_add_room(io DEPENDS solvers SOURCES
   src/console_capture.cc
   src/mimic_joint.cc
   src/robot.cc
@@ -11,7 +10,7 @@ target_sources(orthodyn PRIVATE
   src/urdf_loader.cc)
 # urdfdom::urdfdom_model brings console_bridge::console_bridge, urdfdom_headers and tinyxml (v1,
 # built with TIXML_USE_STL on Debian) through its interface.
-target_link_libraries(orthodyn PRIVATE urdfdom::urdfdom_model)
+target_link_libraries(orthodyn_io PRIVATE urdfdom::urdfdom_model)
 
 # The `orthodyn` command (target orthodyn-cli).
 add_subdirectory(cli)

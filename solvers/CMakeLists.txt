@@ -1,6 +1,6 @@
-target_include_directories(orthodyn PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_sources(orthodyn PRIVATE
+# solvers/: the KKT system, CHOLMOD and RATTLE; sees core, joints and itself. CHOLMOD stays
+# private: no public header includes cholmod.h.
+orthodyn_add_room(solvers DEPENDS joints SOURCES
   src/cholmod_solver.cc
   src/forward_dynamics.cc
   src/joint_inputs.cc
@@ -9,3 +9,4 @@ target_sources(orthodyn PRIVATE
   src/rattle.cc
   src/tangent_kkt_solver.cc
   src/workspace.cc)
+target_link_libraries(orthodyn_solvers PRIVATE SuiteSparse::CHOLMOD)

@@ -1,14 +1,21 @@
-find_package(GTest REQUIRED)
+# GoogleTest is found at the top level (it also makes orthodyn::testing).
 include(GoogleTest)
 
 # orthodyn_add_test(<name> SOURCES ...): one executable per test file, mirroring the library layout;
-# every TEST in it becomes its own ctest entry.
+# every TEST in it becomes its own ctest entry. Every test executable knows where the shared robots
+# are (testing/shared_robots.h), and the same definitions everywhere let the tests share one PCH.
 function(orthodyn_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE orthodyn::orthodyn GTest::gtest GTest::gmock GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    ORTHODYN_SHARED_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/../shared/robots")
   orthodyn_set_warnings(${name})
+  orthodyn_precompile_test_headers(${name})
+  if(ORTHODYN_UNITY_BUILD)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -23,9 +23,9 @@ target_link_libraries(orthodyn-cli PRIVATE orthodyn-cli-objects)
 target_compile_definitions(orthodyn-cli PRIVATE ORTHODYN_VERSION_STRING="${PROJECT_VERSION}")
 set_target_properties(orthodyn-cli PROPERTIES
   OUTPUT_NAME orthodyn
-  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
-  # an installed bin/orthodyn finds the installed lib/liborthodyn.so
-  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# an installed bin/orthodyn finds the installed lib/liborthodyn.so
+orthodyn_set_install_rpath(orthodyn-cli)
 orthodyn_set_warnings(orthodyn-cli)
 
 install(TARGETS orthodyn-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

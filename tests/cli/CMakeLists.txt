@@ -10,9 +10,6 @@ orthodyn_add_test(cli_test SOURCES
   number_list_test.cc)
 target_link_libraries(cli_test PRIVATE orthodyn-cli-objects)
 add_dependencies(cli_test orthodyn-cli)
-# The shared robots sit beside the repository; tests that need them skip with a message when the
-# folder is missing.
 target_compile_definitions(cli_test PRIVATE
   ORTHODYN_CLI_EXECUTABLE="$<TARGET_FILE:orthodyn-cli>"
-  ORTHODYN_CLI_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-  ORTHODYN_SHARED_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/../shared/robots")
+  ORTHODYN_CLI_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

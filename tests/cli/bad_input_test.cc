@@ -99,7 +99,7 @@ TEST(CliBadUrdf, InfoAndDynamicsReportTheSameWay) {
 
 class CliBadArguments : public ::testing::Test {
  protected:
-  void SetUp() override { ORTHODYN_SKIP_WITHOUT_ROBOTS(); }
+  void SetUp() override { ORTHODYN_REQUIRE_SHARED_ROBOTS(); }
   const std::string ur5 = (kRobots / "ur5_robot.urdf").string();
   const std::string solo = (kRobots / "solo12.urdf").string();
 };

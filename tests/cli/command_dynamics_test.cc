@@ -58,7 +58,7 @@ double RelativeError(const Eigen::VectorXd& got, const Eigen::VectorXd& want) {
 }
 
 TEST(CliDynamics, Ur5MatchesForwardDynamicsInProcess) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::string file = (kRobots / "ur5_robot.urdf").string();
   Eigen::VectorXd q(6), v(6), tau(6);
   q << 0.3, -1.1, 0.7, 1.9, -0.4, 2.2;
@@ -83,7 +83,7 @@ TEST(CliDynamics, Ur5MatchesForwardDynamicsInProcess) {
 }
 
 TEST(CliDynamics, Solo12FloatingBasePrintsTheBaseAcceleration) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::string file = (kRobots / "solo12.urdf").string();
   Eigen::VectorXd q(12), v(12), tau(12);
   for (int i = 0; i < 12; ++i) {
@@ -124,7 +124,7 @@ TEST(CliDynamics, Solo12FloatingBasePrintsTheBaseAcceleration) {
 }
 
 TEST(CliDynamics, BasePoseAsAMatrixEqualsTheRpyForm) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::string file = (kRobots / "solo12.urdf").string();
   const std::string zeros = "0 0 0 0 0 0 0 0 0 0 0 0";
   // yaw = π/2 about z: R = [0 -1 0; 1 0 0; 0 0 1]

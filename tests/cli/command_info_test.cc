@@ -15,7 +15,7 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 TEST(CliInfo, Ur5MergedFixedJointsAndSixDegreesOfFreedom) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::string file = (kRobots / "ur5_robot.urdf").string();
   const Result r = RunCli({"info", file});
   ASSERT_EQ(r.status, 0) << r.err;
@@ -37,7 +37,7 @@ TEST(CliInfo, Ur5MergedFixedJointsAndSixDegreesOfFreedom) {
 }
 
 TEST(CliInfo, PandaMimicCoupling) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const Result r = RunCli({"info", (kRobots / "panda.urdf").string()});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("mimic couplings: 1\n  panda_finger_joint2 = 1·panda_finger_joint1 "
@@ -47,7 +47,7 @@ TEST(CliInfo, PandaMimicCoupling) {
 }
 
 TEST(CliInfo, FloatingBase) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const Result r = RunCli({"info", (kRobots / "solo12.urdf").string(), "--floating-base"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("degrees of freedom: 18 (12 of joints + 6 of free bodies)"));

@@ -45,7 +45,7 @@ TEST(CliPlanSteps, MultiplesAndRemainders) {
 }
 
 TEST(CliSimulate, OutHasAHeaderAndOneRowPerStepPlusTheStart) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::string file = (kRobots / "ur5_robot.urdf").string();
   const std::filesystem::path out = TempPath(".csv");
   const std::string q0 = "0.1 -0.5 0.3 0 0.2 0";
@@ -97,7 +97,7 @@ TEST(CliSimulate, OutHasAHeaderAndOneRowPerStepPlusTheStart) {
 }
 
 TEST(CliSimulate, ARemainderEndsTheRunAtTheDuration) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::filesystem::path out = TempPath(".csv");
   const Result r = RunCli({"simulate", (kRobots / "ur5_robot.urdf").string(), "--duration", "0.025",
                            "--dt", "0.01", "--out", out.string()});
@@ -110,7 +110,7 @@ TEST(CliSimulate, ARemainderEndsTheRunAtTheDuration) {
 }
 
 TEST(CliSimulate, FloatingBaseColumns) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::filesystem::path out = TempPath(".csv");
   const Result r = RunCli({"simulate", (kRobots / "solo12.urdf").string(), "--floating-base",
                            "--duration", "0.01", "--dt", "0.005", "--base-pose", "0 0 0.5 0 0 0",
@@ -130,7 +130,7 @@ TEST(CliSimulate, FloatingBaseColumns) {
 }
 
 TEST(CliSimulate, DampersAreInTheEnergyBalance) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const Result r = RunCli(
       {"simulate", (kRobots / "panda.urdf").string(), "--duration", "0.01", "--dt", "0.005"});
   ASSERT_EQ(r.status, 0) << r.err;
@@ -138,7 +138,7 @@ TEST(CliSimulate, DampersAreInTheEnergyBalance) {
 }
 
 TEST(CliSimulate, NumericalFailureExitsWith3AndKeepsTheRows) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   // 500 rad/s on the last joint with 10 ms steps: a rotation by 5 rad per step, for which the
   // position constraints of the step (RᵀR = I after the drift) have no solution
   const std::filesystem::path out = TempPath(".csv");

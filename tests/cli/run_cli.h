@@ -17,22 +17,14 @@
 #include <string>
 #include <vector>
 
+#include "testing/shared_robots.h"
+
 namespace orthodyn::cli::testing {
 
 inline const std::filesystem::path kExecutable = ORTHODYN_CLI_EXECUTABLE;
-inline const std::filesystem::path kRobots = ORTHODYN_SHARED_ROBOTS_DIR;
+inline const std::filesystem::path& kRobots = ::orthodyn::testing::kSharedRobots;
 inline const std::filesystem::path kBad = ORTHODYN_CLI_TEST_DIR "/bad";
 inline const std::filesystem::path kData = ORTHODYN_CLI_TEST_DIR "/data";
-
-inline bool HaveRobots() { return std::filesystem::exists(kRobots / "ur5_robot.urdf"); }
-
-#define ORTHODYN_SKIP_WITHOUT_ROBOTS()                                                     \
-  do {                                                                                     \
-    if (!::orthodyn::cli::testing::HaveRobots()) {                                         \
-      GTEST_SKIP() << "the shared robots are not at " << ::orthodyn::cli::testing::kRobots \
-                   << " (they sit beside the repository, in ../shared/robots)";            \
-    }                                                                                      \
-  } while (false)
 
 struct Result {
   int status = -1;  ///< the exit status, or -1 if the process did not exit normally

@@ -31,7 +31,6 @@
 namespace orthodyn {
 namespace {
 
-using testing::HaveRobots;
 using testing::kRobots;
 using testing::ReadText;
 const Vec3 kGravity(0.0, 0.0, -9.81);
@@ -49,7 +48,7 @@ RobotOptions Floating() {
 }
 
 TEST(RobotDynamics, FixedBaseMatchesTheReference) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   for (const char* name : kAllRobots) {
     SCOPED_TRACE(name);
     const std::string xml = ReadText(kRobots / name);
@@ -69,7 +68,7 @@ TEST(RobotDynamics, FixedBaseMatchesTheReference) {
 // The reference's free joint: q = (p, rotation vector), v = (ω, ν) in the base's axes, ν = Rᵀṗ.
 // The API's BaseTwist is (ω, ṗ) in world axes; ω̇_body = Rᵀ ω̇_world, ν̇ = Ṙᵀ ṗ + Rᵀ p̈.
 TEST(RobotDynamics, FloatingBaseMatchesTheReference) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   for (const char* name : kLeggedRobots) {
     SCOPED_TRACE(name);
     Robot robot = Robot::FromUrdfFile(kRobots / name, Floating());
@@ -121,7 +120,7 @@ TEST(RobotDynamics, FloatingBaseMatchesTheReference) {
 }
 
 TEST(RobotDynamics, ForwardDynamicsLeavesTheSimulationAlone) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   Robot robot = Robot::FromUrdfFile(kRobots / "ur5_robot.urdf");
   const Eigen::VectorXd q0 = Eigen::VectorXd::LinSpaced(6, 0.1, 0.6);
   robot.SetState(q0, Eigen::VectorXd::Zero(6));
@@ -153,7 +152,7 @@ TEST(RobotDynamics, ForwardDynamicsLeavesTheSimulationAlone) {
 // (the acceptance bound 1e-9; RATTLE's Newton tolerance is 1e-15). The energy balance is printed
 // here and its order checked below.
 TEST(RobotSimulation, TwoSecondsUnderGravityStayOnTheManifold) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   for (const char* name : kAllRobots) {
     SCOPED_TRACE(name);
     Robot robot = Robot::FromUrdfFile(kRobots / name);
@@ -187,7 +186,7 @@ TEST(RobotSimulation, TwoSecondsUnderGravityStayOnTheManifold) {
 // E − E₀ − W carries the trapezoidal rule's O(h²) as well. Halving h must divide the largest drift
 // over the same interval by about 4; the tolerance allows 3.
 TEST(RobotSimulation, EnergyBalanceDriftIsSecondOrder) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   for (const char* name : {"ur5_robot.urdf", "double_pendulum.urdf"}) {
     SCOPED_TRACE(name);
     double drift[2];
@@ -211,7 +210,7 @@ TEST(RobotSimulation, EnergyBalanceDriftIsSecondOrder) {
 // plus gravity, equals the rate of change of the robot's momentum, Σ m (R̈ c + ä). Efforts are
 // internal (each acts on both sides of its joint) and do not enter.
 TEST(RobotReactions, RootJointCarriesTheWholeRobot) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   Robot robot = Robot::FromUrdfFile(kRobots / "ur5_robot.urdf");
   robot.SetState(Eigen::VectorXd::LinSpaced(6, -0.5, 0.7), Eigen::VectorXd::LinSpaced(6, 1, -1));
   robot.Step(1e-3, Eigen::VectorXd::LinSpaced(6, 3.0, -3.0));
@@ -238,7 +237,7 @@ TEST(RobotReactions, RootJointCarriesTheWholeRobot) {
 }
 
 TEST(RobotPoses, LinkPosesFollowTheBodies) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   Robot robot = Robot::FromUrdfFile(kRobots / "ur5_robot.urdf");
   const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(6, 0.2, -0.4);
   robot.SetState(q, Eigen::VectorXd::Zero(6));
@@ -256,7 +255,7 @@ TEST(RobotPoses, LinkPosesFollowTheBodies) {
 }
 
 TEST(RobotState, FloatingBaseRoundTrip) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   Robot robot = Robot::FromUrdfFile(kRobots / "solo12.urdf", Floating());
   BasePose pose;
   pose.R = RotationFromRpy(Vec3(0.1, -0.2, 0.3));

@@ -1,29 +1,22 @@
 #pragma once
 
 // The shared robots (../shared/robots beside the repository) for the io tests: where they are,
-// whether they are there, and their text.
+// their text (whether they are there: testing/shared_robots.h).
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "orthodyn/joints/registry.h"
+#include "testing/shared_robots.h"
 
 namespace orthodyn::testing {
 
-inline const std::filesystem::path kRobots = ORTHODYN_SHARED_ROBOTS_DIR;
-
-/// False, with a printed reason, when the folder is missing; tests then GTEST_SKIP.
-inline bool HaveRobots() {
-  if (std::filesystem::is_directory(kRobots)) return true;
-  std::cout << "[  SKIPPED ] the shared robots are not at " << kRobots
-            << " (expected ../shared/robots beside the repository)\n";
-  return false;
-}
+/// Tests that read it start with ORTHODYN_REQUIRE_SHARED_ROBOTS() (testing/shared_robots.h).
+inline const std::filesystem::path& kRobots = kSharedRobots;
 
 /// Every .urdf in the folder, sorted.
 inline std::vector<std::filesystem::path> RobotFiles() {

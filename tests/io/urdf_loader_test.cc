@@ -41,7 +41,6 @@ using ::testing::Contains;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
-using testing::HaveRobots;
 using testing::kRobots;
 using testing::ReadText;
 using testing::RobotFiles;
@@ -489,7 +488,7 @@ TEST(UrdfLoaderBuilder, AddsToAnExistingBuilder) {
 // the acceptance check on the shared robots
 
 TEST(UrdfRobots, KktAccelerationsMatchTheJointSpaceReference) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::vector<std::filesystem::path> files = RobotFiles();
   ASSERT_FALSE(files.empty()) << "no .urdf in " << kRobots;
   for (const auto& path : files) {
@@ -508,7 +507,7 @@ TEST(UrdfRobots, KktAccelerationsMatchTheJointSpaceReference) {
 
 // merge_fixed = false keeps the links with mass as welded bodies; the motion is the same.
 TEST(UrdfRobots, MergedAndWeldedAgree) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   UrdfOptions welded;
   welded.merge_fixed = false;
   for (const char* name : {"ur5_robot.urdf", "kinova.urdf", "panda.urdf"}) {
@@ -542,7 +541,7 @@ TEST(UrdfRobots, MergedAndWeldedAgree) {
 // v̇ is read back per joint (V ẍ + V̇ ẋ) and, for the base, from its ẍ:
 // ω̇ = vee(Rᵀ R̈) (body axes), ν̇ = d/dt (Rᵀ ȧ) = Ṙᵀ ȧ + Rᵀ ä, the reference's free-joint velocities.
 TEST(UrdfRobots, FloatingBaseMatchesTheReference) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   UrdfOptions floating;
   floating.floating_base = true;
   for (const char* name : {"solo12.urdf", "anymal.urdf", "simple_humanoid.urdf"}) {
@@ -645,7 +644,7 @@ TEST(UrdfRobots, FloatingBaseMatchesTheReference) {
 }
 
 TEST(UrdfRobots, WhatIsReported) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const UrdfModel ur5 = LoadUrdfFile(kRobots / "ur5_robot.urdf", Registry());
   EXPECT_EQ(ur5.joint_names.size(), 6u);
   EXPECT_EQ(ur5.robot_name, "ur5");

@@ -5,3 +5,4 @@ orthodyn_add_test(joints_test SOURCES
   joint_conformance_test.cc)
 # "testing/..." and "joints/..." helpers are included relative to tests/.
 target_include_directories(joints_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(joints_test PRIVATE orthodyn::testing)

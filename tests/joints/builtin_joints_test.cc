@@ -3,6 +3,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <orthodyn/testing/joint_conformance.h>
 
 #include <limits>
 #include <memory>
@@ -15,7 +16,6 @@
 #include "orthodyn/joints/primitives.h"
 #include "orthodyn/joints/registry.h"
 #include "orthodyn/joints/spherical.h"
-#include "testing/joint_conformance.h"
 
 namespace orthodyn {
 namespace {

@@ -1,9 +1,8 @@
 // The conformance suite tested on itself: a joint with one planted error must fail exactly the
 // checks that look at what was broken, and a correct joint must pass them all.
 
-#include "testing/joint_conformance.h"
-
 #include <gtest/gtest.h>
+#include <orthodyn/testing/joint_conformance.h>
 
 #include <memory>
 #include <string>

@@ -2,6 +2,8 @@
 
 // Specs, placements and hand-made references shared by the joint tests.
 
+#include <orthodyn/testing/joint_conformance.h>
+
 #include <cmath>
 #include <memory>
 #include <random>
@@ -10,7 +12,6 @@
 #include "orthodyn/core/joint.h"
 #include "orthodyn/core/math.h"
 #include "orthodyn/joints/framed_joint.h"
-#include "testing/joint_conformance.h"
 
 namespace orthodyn::testing {
 

@@ -1,12 +1,11 @@
 #include "orthodyn/joints/primitives.h"
 
 #include <gtest/gtest.h>
+#include <orthodyn/testing/joint_conformance.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
-
-#include "testing/joint_conformance.h"
 
 namespace orthodyn::primitives {
 namespace {
@@ -59,8 +58,9 @@ Eigen::MatrixXd Hessian(const BilinearRow& row, double mu) {
   return H;
 }
 
-// Rounding bounds for these O(1) polynomials (see the model in testing/joint_conformance.h):
-// δ = K u s² per evaluation; a central difference of a quadratic is exact up to δ/h.
+// Rounding bounds for these O(1) polynomials (see the model in
+// orthodyn/testing/joint_conformance.h): δ = K u s² per evaluation; a central difference of a
+// quadratic is exact up to δ/h.
 constexpr double kU = std::numeric_limits<double>::epsilon();
 constexpr double kDelta = 64.0 * kU * 9.0;  // s ≤ 3 for these samples
 

@@ -6,12 +6,11 @@ if(NOT TARGET acme_screw)
   add_subdirectory(${PROJECT_SOURCE_DIR}/examples/screw_plugin ${CMAKE_CURRENT_BINARY_DIR}/screw_plugin)
 endif()
 
-# Test plugins for the failure cases, all from one source (test_plugin.cc) built three ways.
+# Test plugins for the failure cases, all from one source (test_plugin.cc) built three ways, the way
+# plugin authors build theirs (orthodyn_add_joint_plugin).
 function(orthodyn_add_test_plugin name)
-  add_library(${name} MODULE test_plugin.cc)
-  target_link_libraries(${name} PRIVATE orthodyn::orthodyn)
+  orthodyn_add_joint_plugin(${name} test_plugin.cc)
   target_compile_definitions(${name} PRIVATE ${ARGN})
-  set_target_properties(${name} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   orthodyn_set_warnings(${name})
 endfunction()
 # A shared library without the entry point.
@@ -27,7 +26,7 @@ orthodyn_add_test(plugins_test SOURCES
   plugin_loader_test.cc
   screw_joint_test.cc)
 target_include_directories(plugins_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(plugins_test PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(plugins_test PRIVATE orthodyn::testing ${CMAKE_DL_LIBS})
 target_compile_definitions(plugins_test PRIVATE
   ORTHODYN_TEST_SCREW_PLUGIN="$<TARGET_FILE:acme_screw>"
   ORTHODYN_TEST_PLUGIN_NO_ENTRY_PATH="$<TARGET_FILE:orthodyn_test_plugin_no_entry>"

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <orthodyn/testing/joint_conformance.h>
 
 #include <cmath>
 #include <memory>
@@ -20,7 +21,6 @@
 #include "orthodyn/solvers/joint_inputs.h"
 #include "orthodyn/solvers/rattle.h"
 #include "orthodyn/solvers/workspace.h"
-#include "testing/joint_conformance.h"
 #include "testing/scenes.h"
 
 namespace orthodyn {
@@ -304,8 +304,8 @@ INSTANTIATE_TEST_SUITE_P(ParentBodyOrWorld, ScrewJointDerivatives, ::testing::Va
                                               : std::string("BodyParent");
                          });
 
-// The generic conformance suite the built-ins pass (tests/testing/joint_conformance.h), which also
-// checks away from the manifold and the velocity-map bias along accelerated trajectories. It
+// The generic conformance suite the built-ins pass (orthodyn/testing/joint_conformance.h), which
+// also checks away from the manifold and the velocity-map bias along accelerated trajectories. It
 // places the child through the joint's own coordinates, so it complements the independent
 // placement above.
 TEST(ScrewJoint, PassesTheJointConformanceSuite) {
