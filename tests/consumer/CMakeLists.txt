@@ -1,5 +1,7 @@
 # The installed package, consumed the way a user would: install this build into a prefix, then
-# configure, build and test tests/consumer/project against it with find_package(orthodyn CONFIG).
+# configure, build and test tests/consumer/project against it with find_package(orthodyn CONFIG):
+# the library, and a joint plugin built with the package's orthodyn_add_joint_plugin() that passes
+# the package's conformance suite (orthodyn::testing).
 
 set(_consumer_prefix ${CMAKE_CURRENT_BINARY_DIR}/prefix)
 
@@ -12,11 +14,13 @@ set_tests_properties(consumer.install PROPERTIES FIXTURES_SETUP orthodyn_install
 set(_consumer_options
     -DCMAKE_PREFIX_PATH=${_consumer_prefix}
     -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
-    -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER})
+    -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DORTHODYN_CONSUMER_PLUGIN_SOURCE=${PROJECT_SOURCE_DIR}/examples/screw_plugin/screw_joint.cc)
 if(ORTHODYN_SANITIZE)
   list(APPEND _consumer_options
        -DCMAKE_CXX_FLAGS=-fsanitize=address,undefined
-       -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined)
+       -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined
+       -DCMAKE_MODULE_LINKER_FLAGS=-fsanitize=address,undefined)
 endif()
 
 add_test(NAME consumer.build_and_run

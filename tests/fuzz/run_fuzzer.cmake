@@ -37,6 +37,10 @@ if(IS_DIRECTORY "${SHARED_ROBOTS}")
   list(LENGTH robots num_robots)
   message(STATUS "run_fuzzer: corpus: ${num_local} seeds from ${SEED_DIR}, ${num_robots} robots "
                  "from ${SHARED_ROBOTS}")
+elseif(NOT "$ENV{CI}" STREQUAL "")
+  # Under CI a missing folder is a broken checkout, as for the tests (tests/testing/shared_robots.h).
+  message(FATAL_ERROR "run_fuzzer.cmake: the shared robots are not at ${SHARED_ROBOTS}, and CI is "
+                      "set")
 else()
   message(STATUS "run_fuzzer: ${SHARED_ROBOTS} does not exist; corpus: the ${num_local} seeds "
                  "from ${SEED_DIR} only")
