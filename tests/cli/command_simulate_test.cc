@@ -45,7 +45,7 @@ TEST(CliPlanSteps, MultiplesAndRemainders) {
 }
 
 TEST(CliSimulate, OutHasAHeaderAndOneRowPerStepPlusTheStart) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::string file = (kRobots / "ur5_robot.urdf").string();
   const std::filesystem::path out = TempPath(".csv");
   const std::string q0 = "0.1 -0.5 0.3 0 0.2 0";
@@ -99,7 +99,7 @@ TEST(CliSimulate, OutHasAHeaderAndOneRowPerStepPlusTheStart) {
 // The UR5's shoulder turns ±2π: q0 = 4 rad is written as 4, not as 4 − 2π (angles are continuous,
 // not read back into (−π, π]).
 TEST(CliSimulate, AnAngleBeyondPiIsWrittenAsGiven) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::filesystem::path out = TempPath(".csv");
   const Result r = RunCli({"simulate", (kRobots / "ur5_robot.urdf").string(), "--duration", "0.01",
                            "--q0", "4 0 0 0 0 0", "--out", out.string()});
@@ -112,7 +112,7 @@ TEST(CliSimulate, AnAngleBeyondPiIsWrittenAsGiven) {
 }
 
 TEST(CliSimulate, ARemainderEndsTheRunAtTheDuration) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::filesystem::path out = TempPath(".csv");
   const Result r = RunCli({"simulate", (kRobots / "ur5_robot.urdf").string(), "--duration", "0.025",
                            "--dt", "0.01", "--out", out.string()});
@@ -125,7 +125,7 @@ TEST(CliSimulate, ARemainderEndsTheRunAtTheDuration) {
 }
 
 TEST(CliSimulate, FloatingBaseColumns) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::filesystem::path out = TempPath(".csv");
   const Result r = RunCli({"simulate", (kRobots / "solo12.urdf").string(), "--floating-base",
                            "--duration", "0.01", "--dt", "0.005", "--base-pose", "0 0 0.5 0 0 0",
@@ -145,7 +145,7 @@ TEST(CliSimulate, FloatingBaseColumns) {
 }
 
 TEST(CliSimulate, DampersAreInTheEnergyBalance) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const Result r = RunCli(
       {"simulate", (kRobots / "panda.urdf").string(), "--duration", "0.01", "--dt", "0.005"});
   ASSERT_EQ(r.status, 0) << r.err;
@@ -153,7 +153,7 @@ TEST(CliSimulate, DampersAreInTheEnergyBalance) {
 }
 
 TEST(CliSimulate, NumericalFailureExitsWith3AndKeepsTheRows) {
-  ORTHODYN_SKIP_WITHOUT_ROBOTS();
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   // 10⁵ rad/s on the last joint with 10 ms steps: a rotation by 1000 rad per step, and still by
   // 16 rad per step after RATTLE's six halvings, for which the position constraints of the step
   // (RᵀR = I after the drift) have no solution

@@ -15,7 +15,6 @@
 namespace orthodyn {
 namespace {
 
-using testing::HaveRobots;
 using testing::kRobots;
 
 // ±1 N·m with random signs from a fixed seed, so that a failure reproduces.
@@ -28,7 +27,7 @@ Eigen::VectorXd RandomSignTorques(int n, unsigned seed) {
 }
 
 TEST(DrivenArms, ConstantTorquesForOneSecondStayOnTheManifold) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   for (const char* name : {"ur5_robot.urdf", "panda.urdf", "kinova.urdf", "z1.urdf"}) {
     SCOPED_TRACE(name);
     Robot robot = Robot::FromUrdfFile(kRobots / name);

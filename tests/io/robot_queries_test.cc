@@ -33,7 +33,6 @@
 namespace orthodyn {
 namespace {
 
-using testing::HaveRobots;
 using testing::kRobots;
 using testing::ReadText;
 
@@ -75,7 +74,7 @@ struct Sample {
 class RobotQueries : public ::testing::TestWithParam<RobotCase> {
  protected:
   void SetUp() override {
-    if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+    ORTHODYN_REQUIRE_SHARED_ROBOTS();
     RobotOptions options;
     options.urdf.floating_base = GetParam().floating;
     robot_ = std::make_unique<Robot>(Robot::FromUrdfFile(kRobots / GetParam().file, options));
@@ -315,7 +314,7 @@ INSTANTIATE_TEST_SUITE_P(
 // step, the time SetState takes, and that InverseDynamics inverts ForwardDynamics with the damping
 // added back (τ = M q̈ + b − τ_damping ⇔ q̈ = ForwardDynamics(τ)).
 TEST(RobotQueriesContract, SizesErrorsAndConsistencyWithForwardDynamics) {
-  if (!HaveRobots()) GTEST_SKIP() << "the shared robots are not at " << kRobots;
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
   Robot robot = Robot::FromUrdfFile(kRobots / "z1.urdf");  // z1 has joint damping
   const int n = robot.num_velocities();
   const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(n, -0.4, 0.5);
