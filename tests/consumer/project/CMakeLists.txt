@@ -15,8 +15,13 @@ find_package(GTest REQUIRED)
 add_executable(consumer main.cc)
 target_link_libraries(consumer PRIVATE orthodyn::orthodyn)
 
+# Robotics code: M(q), inverse dynamics and a link Jacobian of a URDF robot.
+add_executable(robot_queries robot_queries.cc)
+target_link_libraries(robot_queries PRIVATE orthodyn::orthodyn)
+
 enable_testing()
 add_test(NAME consumer COMMAND consumer)
+add_test(NAME robot_queries COMMAND robot_queries)
 
 # A plugin author's project: a joint plugin (the example acme.screw source, passed in by the parent
 # build as ORTHODYN_CONSUMER_PLUGIN_SOURCE) built with the package's orthodyn_add_joint_plugin(),
