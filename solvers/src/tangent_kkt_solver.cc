@@ -63,6 +63,26 @@ Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
   return M6;
 }
 
+// out = (block product of each joint's Jacobian blocks with its bodies' entries of v), joint by
+// joint: G v, or |G| |v| for round-off bounds.
+template <typename BlockProduct>
+void MultiplyJointBlocks(const Model& model, const std::vector<Eigen::MatrixXd>& G,
+                         const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out,
+                         BlockProduct product) {
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joint(JointIndex(j));
+    auto out_j = out.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows());
+    out_j.setZero();
+    for (int k = 0; k < joint.num_bodies(); ++k) {
+      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
+      if (b == kWorld) continue;
+      // Eigen nests the blocks by value, so the product may outlive the lambda's arguments.
+      out_j.noalias() += product(G[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k),
+                                 v.segment<kBodyCoords>(kBodyCoords * b.value()));
+    }
+  }
+}
+
 }  // namespace
 
 TangentKktSolver::TangentKktSolver(const Model& model,
@@ -290,35 +310,15 @@ void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::Vect
 
 void TangentKktSolver::MultiplyAbsJointJacobian(const Eigen::VectorXd& v,
                                                 Eigen::Ref<Eigen::VectorXd> out) const {
-  const Model& model = *model_;
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    auto out_j = out.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows());
-    out_j.setZero();
-    for (int k = 0; k < joint.num_bodies(); ++k) {
-      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
-      if (b == kWorld) continue;
-      out_j.noalias() +=
-          G_[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k).cwiseAbs() *
-          v.segment<kBodyCoords>(kBodyCoords * b.value()).cwiseAbs();
-    }
-  }
+  MultiplyJointBlocks(*model_, G_, v, out, [](const auto& G_jb, const auto& v_b) {
+    return G_jb.cwiseAbs() * v_b.cwiseAbs();
+  });
 }
 
 void TangentKktSolver::MultiplyJointJacobian(const Eigen::VectorXd& v,
                                              Eigen::Ref<Eigen::VectorXd> out) const {
-  const Model& model = *model_;
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    auto out_j = out.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows());
-    out_j.setZero();
-    for (int k = 0; k < joint.num_bodies(); ++k) {
-      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
-      if (b == kWorld) continue;
-      out_j.noalias() += G_[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k) *
-                         v.segment<kBodyCoords>(kBodyCoords * b.value());
-    }
-  }
+  MultiplyJointBlocks(*model_, G_, v, out,
+                      [](const auto& G_jb, const auto& v_b) { return G_jb * v_b; });
 }
 
 }  // namespace orthodyn
