@@ -93,6 +93,8 @@ void PrintSummary(const SimulateArguments& args, const Robot& robot, const StepP
                                          static_cast<double>(stats.steps)
                                    : 0.0));
   line(fmt::format("factorizations: {}", stats.numeric_factorizations));
+  line(fmt::format("rejected steps: {} (Newton did not converge; each retried as two halves)",
+                   stats.rejected_steps));
   if (!args.out.empty()) line(fmt::format("trajectory: {}", args.out));
   std::cout << out << std::flush;
 }

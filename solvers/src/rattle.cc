@@ -114,13 +114,13 @@ void Rattle::AdvanceBy(State* state, double h, const Eigen::VectorXd* extra_forc
   ++stats_.rejected_steps;
   if (halvings == options_.max_step_halvings) {
     throw NumericalError(
-        fmt::format("t = {:.6g}: RATTLE: Newton on the position constraints did not converge in "
-                    "{} iterations (max |Φ| = {:.3g}; worst row at {}: {:.3g} times its "
-                    "round-off floor {:.3g}, tolerance {:g} floors) at h = {:.3g}, the step halved {} "
-                    "times; try a smaller step",
-                    failure.t, failure.iterations, failure.residual, failure.element,
-                    failure.in_floors, failure.floor, options_.newton_roundoff_factor, h,
-                    halvings),
+        fmt::format(
+            "t = {:.6g}: RATTLE: Newton on the position constraints did not converge in "
+            "{} iterations (max |Φ| = {:.3g}; worst row at {}: {:.3g} times its "
+            "round-off floor {:.3g}, tolerance {:g} floors) at h = {:.3g}, the step halved {} "
+            "times; try a smaller step",
+            failure.t, failure.iterations, failure.residual, failure.element, failure.in_floors,
+            failure.floor, options_.newton_roundoff_factor, h, halvings),
         failure.t, failure.element, failure.iterations, failure.residual);
   }
   AdvanceBy(state, 0.5 * h, extra_force, halvings + 1);
@@ -186,8 +186,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     // step that cannot get there within the limit is rejected now rather than after it.
     const bool hopeless =
         iterations >= 3 && contraction > 0.0 &&
-        iterations + std::log(options_.newton_roundoff_factor / in_floors) /
-                std::log(contraction) >
+        iterations + std::log(options_.newton_roundoff_factor / in_floors) / std::log(contraction) >
             options_.max_newton_iterations;
     if (iterations == options_.max_newton_iterations || hopeless || !std::isfinite(in_floors)) {
       failure->t = t;

@@ -86,10 +86,10 @@ TEST(CliSimulate, OutHasAHeaderAndOneRowPerStepPlusTheStart) {
 
   // the summary: labelled lines, the robot first
   EXPECT_THAT(r.out, StartsWith("robot: ur5 (" + file + ")\n"));
-  for (const char* label :
-       {"\nsteps: 5\n", "\ncpu time: ", "\nwall time: ", "\nreal-time factor: ",
-        "\nmax position residual: ", "\nmax velocity residual: ", "\nenergy drift: ",
-        "\nnewton iterations per step: ", "\nfactorizations: ", "\nstatus: ok\n"}) {
+  for (const char* label : {"\nsteps: 5\n", "\ncpu time: ", "\nwall time: ", "\nreal-time factor: ",
+                            "\nmax position residual: ", "\nmax velocity residual: ",
+                            "\nenergy drift: ", "\nnewton iterations per step: ",
+                            "\nfactorizations: ", "\nrejected steps: 0 ", "\nstatus: ok\n"}) {
     EXPECT_THAT(r.out, HasSubstr(label)) << label;
   }
   EXPECT_THAT(r.out, HasSubstr("relative to |E0| + |W|"));

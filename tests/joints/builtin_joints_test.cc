@@ -120,11 +120,10 @@ TEST(BuiltinJointConformance, PointInPlane) {
 
 TEST(BuiltinJointRegistry, RegistersEveryBuiltin) {
   const JointRegistry registry = JointRegistry::WithBuiltins();
-  EXPECT_THAT(registry.types(),
-              ::testing::UnorderedElementsAre("revolute", "continuous", "prismatic", "spherical",
-                                              "universal", "cylindrical", "planar", "weld", "fixed",
-                                              "distance", "point_on_line", "point_in_plane",
-                                              "coupling"));
+  EXPECT_THAT(registry.types(), ::testing::UnorderedElementsAre(
+                                    "revolute", "continuous", "prismatic", "spherical", "universal",
+                                    "cylindrical", "planar", "weld", "fixed", "distance",
+                                    "point_on_line", "point_in_plane", "coupling"));
 }
 
 TEST(BuiltinJointRegistry, RowsAndCoordinatesPerType) {

@@ -2,8 +2,8 @@
 // acme.screw plugin and on the failure plugins of test_plugin.cc.
 
 #include <dlfcn.h>
-#include <gmock/gmock.h>
 #include <fmt/format.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -118,8 +118,8 @@ TEST(PluginLoader, APluginBuiltAgainstAnotherInterfaceVersionIsRefused) {
       message,
       AllOf(HasSubstr(FileName(kWrongAbi)),
             HasSubstr(fmt::format("built against plugin interface version 999, this orthodyn "
-                                              "expects {}",
-                                              kPluginAbiVersion))));
+                                  "expects {}",
+                                  kPluginAbiVersion))));
   EXPECT_THAT(message, AllOf(Not(HasSubstr("cannot open")), Not(HasSubstr("no entry point")),
                              Not(HasSubstr("registration failed"))));
   // The entry point refused before registering anything.

@@ -104,8 +104,7 @@ class ORTHODYN_EXPORT Rattle {
   };
   void AdvanceBy(State* state, double h, const Eigen::VectorXd* extra_force, int halvings);
   /// One RATTLE step; false, with the state untouched, when Newton does not converge.
-  bool TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
-               NewtonFailure* failure);
+  bool TryStep(State* state, double h, const Eigen::VectorXd* extra_force, NewtonFailure* failure);
   void FactorAt(const State& state);
   /// The worst row of the last Newton residual, in units of its round-off floor.
   double ResidualInFloors(int* worst_row) const;
