@@ -638,14 +638,14 @@ void Robot::GravityTerm(Eigen::VectorXd* g) const {
 }
 
 double Robot::mass() const {
-  double m = 0.0;
+  double m = info().world_mass;
   for (int b = 0; b < model().num_bodies(); ++b) m += model().body(BodyIndex(b)).mass();
   return m;
 }
 
 Vec3 Robot::CenterOfMass() const {
   const State& s = impl_->state;
-  Vec3 moment = Vec3::Zero();
+  Vec3 moment = info().world_mass * info().world_com;
   for (int b = 0; b < model().num_bodies(); ++b) {
     const Body& body = model().body(BodyIndex(b));
     moment += body.mass() * (s.R(BodyIndex(b)) * body.com() + s.a(BodyIndex(b)));

@@ -68,9 +68,24 @@ class Converter {
     }
   }
 
+  // The world group's frame is the world's (a fixed base sits at the origin).
+  void RecordWorldMass(const TreeGroup& group) {
+    Vec3 first_moment = Vec3::Zero();
+    for (int l : group.links) {
+      const TreeLink& link = tree_.links[static_cast<size_t>(l)];
+      if (!link.has_mass) continue;
+      info_->world_mass += link.mass;
+      first_moment += link.mass * (link.X_GL.leftCols<3>() * link.com + link.X_GL.col(3));
+    }
+    if (info_->world_mass > 0.0) info_->world_com = first_moment / info_->world_mass;
+  }
+
   void AddBodies(ModelBuilder* builder) {
     for (TreeGroup& group : tree_.groups) {
-      if (group.kind == TreeGroup::Kind::kWorld) WarnAboutNonPhysicalLinks(group);
+      if (group.kind == TreeGroup::Kind::kWorld) {
+        WarnAboutNonPhysicalLinks(group);
+        RecordWorldMass(group);
+      }
       if (group.kind != TreeGroup::Kind::kBody) continue;
       double mass = 0.0;
       Vec3 first_moment = Vec3::Zero();

@@ -213,10 +213,10 @@ TEST_P(RobotQueries, MatchTheJointSpaceReference) {
         Error(robot_->GravityTerm(), s.T.transpose() * tree_->InverseDynamics(s.q_ref, zero, zero)),
         trial);
 
-    // centre of mass of the bodies that move (all of them with a floating base)
+    // centre of mass of the whole robot, the links welded to the world included
     double mass_ref;
     Vec3 c_ref, cdot_ref;
-    tree_->CenterOfMass(s.q_ref, s.v_ref, /*moving_only=*/true, &mass_ref, &c_ref, &cdot_ref);
+    tree_->CenterOfMass(s.q_ref, s.v_ref, /*moving_only=*/false, &mass_ref, &c_ref, &cdot_ref);
     record("mass", std::abs(robot_->mass() - mass_ref) / mass_ref, trial);
     record("CenterOfMass", Error(robot_->CenterOfMass(), c_ref), trial);
     record("CenterOfMassVelocity", Error(robot_->CenterOfMassVelocity(), cdot_ref), trial);

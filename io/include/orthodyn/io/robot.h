@@ -195,10 +195,10 @@ class ORTHODYN_EXPORT Robot {
   /// g(q) = b(q, 0): the efforts that hold the robot still against gravity.
   Eigen::VectorXd GravityTerm() const;
   void GravityTerm(Eigen::VectorXd* g) const;
-  /// The mass of the simulated bodies. With a fixed base, the root link and what is fixed to it
-  /// are part of the world and not included (Pinocchio includes them: they do not move).
+  /// The mass of the whole robot: the simulated bodies and, with a fixed base, the links welded
+  /// to the world (UrdfInfo::world_mass), as Pinocchio counts it.
   double mass() const;
-  /// The centre of mass of the simulated bodies (see mass()) and its velocity, world.
+  /// The centre of mass of the whole robot (see mass()) and its velocity, world.
   Vec3 CenterOfMass() const;
   Vec3 CenterOfMassVelocity() const;
 

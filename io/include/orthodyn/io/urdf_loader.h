@@ -118,6 +118,10 @@ struct ORTHODYN_EXPORT UrdfInfo {
   std::vector<UrdfMimic> mimics;
   /// Bodies without a tree joint: the floating base, children of floating joints.
   std::vector<BodyIndex> free_bodies;
+  /// The links welded to the world (a fixed base's root and the links fixed to it): their mass and
+  /// centre of mass (world). They are not simulated, but they are part of the robot.
+  double world_mass = 0.0;
+  Vec3 world_com = Vec3::Zero();
   /// What the model does not contain and why, one sentence each: merged fixed joints, joint
   /// friction, left-out massless links and their joints, floating joints, an ignored floating_base.
   std::vector<std::string> left_out;
