@@ -33,7 +33,14 @@ orthodyn_add_test(integration_test SOURCES
   integration/symmetric_top_test.cc
   integration/free_body_test.cc)
 
-add_subdirectory(consumer)
+# The installed-package test builds a second project against the install (≈ 4 min under the
+# sanitizers, for code the sanitized suite already runs); the release workflow runs it.
+if(ORTHODYN_SANITIZE)
+  message(STATUS "orthodyn: the installed-package consumer test runs in the release workflow, not "
+                 "under the sanitizers")
+else()
+  add_subdirectory(consumer)
+endif()
 
 # Test folders that own their CMakeLists.txt.
 foreach(dir articulated cli io joints plugins reference)
