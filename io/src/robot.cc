@@ -519,7 +519,7 @@ BaseTwist Robot::base_twist() const {
   return {impl_->state.AngularVelocityWorld(b), impl_->state.Xdot(b).col(3)};
 }
 
-Eigen::VectorXd Robot::qdd() {
+Eigen::VectorXd Robot::qdd() const {
   Impl& r = *impl_;
   r.EnsureDynamicsAtState();
   r.space.GetVelocityDerivatives(r.state, r.dynamics.xddot, &r.vdot_space);
@@ -664,7 +664,7 @@ Vec3 Robot::CenterOfMassVelocity() const {
   return momentum / mass();
 }
 
-JointReaction Robot::Reaction(std::string_view joint) {
+JointReaction Robot::Reaction(std::string_view joint) const {
   Impl& r = *impl_;
   const std::optional<JointIndex> j = r.model().FindJoint(joint);
   if (!j) {
@@ -679,7 +679,7 @@ JointReaction Robot::Reaction(std::string_view joint) {
 }
 
 Eigen::VectorXd Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                                       const Eigen::VectorXd& tau) {
+                                       const Eigen::VectorXd& tau) const {
   if (floating_base()) {
     throw std::logic_error(
         fmt::format("Robot::ForwardDynamics(): {} has a floating base: pass its pose and twist",
@@ -691,7 +691,7 @@ Eigen::VectorXd Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::Ve
 Eigen::VectorXd Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                        const Eigen::VectorXd& tau, const BasePose& base,
                                        const BaseTwist& base_twist,
-                                       BaseAcceleration* base_acceleration) {
+                                       BaseAcceleration* base_acceleration) const {
   Impl& r = *impl_;
   r.SetBase(&r.scratch, base, base_twist);
   r.Place(q, v, &r.scratch);

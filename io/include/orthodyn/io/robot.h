@@ -167,7 +167,7 @@ class ORTHODYN_EXPORT Robot {
   BasePose base_pose() const;
   BaseTwist base_twist() const;
   /// q̈ at the current state under the efforts of the last Step (none before the first).
-  Eigen::VectorXd qdd();
+  Eigen::VectorXd qdd() const;
   /// World pose X_WF = [R | p] of a URDF link's frame (merged links included).
   /// @throws std::out_of_range naming the link if the robot has no such link.
   Mat34 LinkPose(std::string_view link) const;
@@ -206,17 +206,18 @@ class ORTHODYN_EXPORT Robot {
   /// world axes, about the child joint frame's origin (solvers/joint_reactions.h).
   /// @throws std::out_of_range naming the joint if it is not a joint of the model (a merged fixed
   ///   joint has no constraint; load with merge_fixed = false to see its wrench).
-  JointReaction Reaction(std::string_view joint);
+  JointReaction Reaction(std::string_view joint) const;
 
   /// q̈ for (q, v, τ) without touching the simulated state. Fixed base only.
   /// @throws std::logic_error on a floating-base robot; StateError as SetState.
   Eigen::VectorXd ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                                  const Eigen::VectorXd& tau);
+                                  const Eigen::VectorXd& tau) const;
   /// q̈ and the base acceleration for a floating base; also accepted with a fixed base, where
   /// base_pose and base_twist are ignored and *base_acceleration is zero.
   Eigen::VectorXd ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                   const Eigen::VectorXd& tau, const BasePose& base,
-                                  const BaseTwist& base_twist, BaseAcceleration* base_acceleration);
+                                  const BaseTwist& base_twist,
+                                  BaseAcceleration* base_acceleration) const;
 
   const State& state() const;
   const IntegratorStats& stats() const;
