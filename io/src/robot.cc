@@ -126,14 +126,20 @@ struct Robot::Impl {
   }
 
   // After every change of `state`: the cached q, v and the queries' validity.
+  // Everything derived from the state is recomputed on request, so a Step pays for none of it.
   void StateChanged() {
+    joint_state_valid = jacobians_valid = mass_valid = bias_valid = gravity_valid = false;
+  }
+
+  void EnsureJointState() {
+    if (joint_state_valid) return;
     space.GetPositions(state, &q_space_now);
     space.GetVelocities(state, &v_space_now);
     for (size_t k = 0; k < read_q.size(); ++k) {
       q_now(static_cast<Eigen::Index>(k)) = q_space_now(read_q[k]);
       v_now(static_cast<Eigen::Index>(k)) = v_space_now(read_v[k]);
     }
-    jacobians_valid = mass_valid = bias_valid = gravity_valid = false;
+    joint_state_valid = true;
   }
 
   // World-aligned Jacobian of every body at its frame origin, rows (ω; ȧ), columns u. A tree
@@ -141,6 +147,7 @@ struct Robot::Impl {
   // a point r of the child moves with ṗ = R_Jp ṗ_rel + R_Jp ω_rel × (r − o_Jc).
   void EnsureJacobians() {
     if (jacobians_valid) return;
+    EnsureJointState();  // the joints' relative velocities need q
     for (Jacobian6& J : body_jacobians) J.setZero();
     if (base) {
       Jacobian6& J = body_jacobians[static_cast<size_t>(base->value())];
@@ -431,7 +438,8 @@ struct Robot::Impl {
   Jacobian6 jacobian_scratch, momentum_scratch;
   Eigen::MatrixXd mass_matrix;
   Eigen::VectorXd bias, gravity_term, udot_query, query_force;
-  bool jacobians_valid = false, mass_valid = false, bias_valid = false, gravity_valid = false;
+  bool joint_state_valid = false, jacobians_valid = false, mass_valid = false, bias_valid = false,
+       gravity_valid = false;
   bool has_nonconservative_elements = false;
   bool has_effort = false;
   bool dynamics_current = false;
@@ -505,8 +513,14 @@ void Robot::Step(double h) {
 
 double Robot::time() const { return impl_->state.t; }
 
-const Eigen::VectorXd& Robot::q() const { return impl_->q_now; }
-const Eigen::VectorXd& Robot::v() const { return impl_->v_now; }
+const Eigen::VectorXd& Robot::q() const {
+  impl_->EnsureJointState();
+  return impl_->q_now;
+}
+const Eigen::VectorXd& Robot::v() const {
+  impl_->EnsureJointState();
+  return impl_->v_now;
+}
 
 BasePose Robot::base_pose() const {
   if (!impl_->base) return {};
