@@ -53,3 +53,6 @@ endforeach()
 orthodyn_add_test(allocation_test SOURCES solvers/allocation_test.cc)
 target_compile_definitions(allocation_test PRIVATE
   ORTHODYN_BUNDLED_ARM="${PROJECT_SOURCE_DIR}/examples/arm/orthodyn_arm6.urdf")
+# Its replacement operator new allocates with malloc, so free is the matching release; GCC (at -O1,
+# the sanitize preset) inlines the replacement delete into callers of new and cannot see that.
+target_compile_options(allocation_test PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
