@@ -194,7 +194,6 @@ class Converter {
         spec.effort_limit = {joint.limits->effort};
         spec.velocity_limit = {joint.limits->velocity};
       }
-      j.spec = spec;
       try {
         std::unique_ptr<Joint> created = registry_.Create(spec);
         const int nv = created->num_velocities();

@@ -44,7 +44,6 @@ struct TreeJoint {
   Vec3 axis = Vec3::UnitX();
   // filled by the conversion:
   JointIndex model_joint;  // when it became a model joint
-  JointSpec spec;          // its spec, kept for the mimic couplings' private copies
 };
 
 /// Links joined by fixed joints: one body, part of the world, or left out.
