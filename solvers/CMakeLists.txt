@@ -3,6 +3,7 @@
 orthodyn_add_room(solvers DEPENDS joints SOURCES
   src/check_sizes.cc
   src/cholmod_solver.cc
+  src/simplicial_cholesky.cc
   src/forward_dynamics.cc
   src/joint_inputs.cc
   src/joint_reactions.cc

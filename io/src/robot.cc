@@ -694,25 +694,42 @@ JointReaction Robot::Reaction(std::string_view joint) const {
 
 Eigen::VectorXd Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                        const Eigen::VectorXd& tau) const {
+  Eigen::VectorXd qdd;
+  ForwardDynamics(q, v, tau, &qdd);
+  return qdd;
+}
+
+void Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                            const Eigen::VectorXd& tau, Eigen::VectorXd* qdd) const {
   if (floating_base()) {
     throw std::logic_error(
         fmt::format("Robot::ForwardDynamics(): {} has a floating base: pass its pose and twist",
                     impl_->urdf.source));
   }
-  return ForwardDynamics(q, v, tau, BasePose{}, BaseTwist{}, nullptr);
+  ForwardDynamics(q, v, tau, BasePose{}, BaseTwist{}, nullptr, qdd);
 }
 
 Eigen::VectorXd Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                        const Eigen::VectorXd& tau, const BasePose& base,
                                        const BaseTwist& base_twist,
                                        BaseAcceleration* base_acceleration) const {
+  Eigen::VectorXd qdd;
+  ForwardDynamics(q, v, tau, base, base_twist, base_acceleration, &qdd);
+  return qdd;
+}
+
+void Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                            const Eigen::VectorXd& tau, const BasePose& base,
+                            const BaseTwist& base_twist, BaseAcceleration* base_acceleration,
+                            Eigen::VectorXd* qdd) const {
   Impl& r = *impl_;
   r.SetBase(&r.scratch, base, base_twist);
   r.Place(q, v, &r.scratch);
   r.MapEfforts(tau, &r.query_tau_space);
   r.CalcDynamics(r.scratch, r.query_tau_space);
   r.space.GetVelocityDerivatives(r.scratch, r.dynamics.xddot, &r.vdot_space);
-  r.map.FromSpaceVelocities(r.vdot_space, &r.vdot);
+  if (qdd->size() != r.map.num_velocities()) qdd->resize(r.map.num_velocities());
+  r.map.FromSpaceVelocities(r.vdot_space, qdd);
   if (base_acceleration != nullptr) {
     *base_acceleration = BaseAcceleration{};
     if (r.base) {
@@ -723,7 +740,6 @@ Eigen::VectorXd Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::Ve
       base_acceleration->v_dot = Xddot.col(3);
     }
   }
-  return r.vdot;
 }
 
 const State& Robot::state() const { return impl_->state; }

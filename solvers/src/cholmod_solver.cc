@@ -181,6 +181,15 @@ void CholmodSolver::PivotsByRow(double* d) const {
   }
 }
 
+std::vector<int> CholmodSolver::permutation() const {
+  ORTHODYN_DEMAND(impl_->L != nullptr);
+  const auto n = static_cast<int>(impl_->L->n);
+  const int* perm = static_cast<const int*>(impl_->L->Perm);
+  std::vector<int> out(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) out[static_cast<size_t>(k)] = perm != nullptr ? perm[k] : k;
+  return out;
+}
+
 int CholmodSolver::size() const { return impl_->L == nullptr ? 0 : static_cast<int>(impl_->L->n); }
 
 std::string CholmodSolver::method() const {

@@ -20,7 +20,8 @@ namespace internal {
 
 /// Sized from the Model once; every stepping function reuses it and allocates nothing.
 struct SolverScratch {
-  SolverScratch(const Model& model, std::shared_ptr<const KktStructure> structure);
+  SolverScratch(const Model& model, std::shared_ptr<const KktStructure> structure,
+                SchurFactorization factorization);
 
   Eigen::VectorXd f;           ///< (12 nb) generalized force of the force elements
   Eigen::VectorXd rhs;         ///< (12 nb) first block of a KKT right-hand side

@@ -35,7 +35,11 @@ void TangentKktSolver::CheckPivots(FactorStatus* status) {
     if (structure_->num_rows == 0) return;
     // The pivots of Ŝ = L Lᵀ are L_kk² (each ≤ 1, since diag Ŝ = 1).
     Eigen::VectorXd& pivots = mu_rhs_;  // free until the next Solve
-    cholmod_.PivotsByRow(pivots.data());
+    if (use_simplicial_) {
+      simplicial_.PivotsByRow(pivots.data());
+    } else {
+      cholmod_.PivotsByRow(pivots.data());
+    }
     Eigen::Index row = 0;
     const double smallest = pivots.minCoeff(&row);
     if (!(smallest > kSingularSchurPivot)) {
@@ -105,7 +109,7 @@ void TangentKktSolver::ThrowSingular(const FactorStatus& status, double t) const
   };
   if (n <= kMaxDenseDiagnosis) {
     Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
-    const double* values = cholmod_.values();
+    const double* values = augmented ? cholmod_.values() : SchurValues();
     for (int c = 0; c < n; ++c) {
       for (int k = col_ptr[static_cast<size_t>(c)]; k < col_ptr[static_cast<size_t>(c) + 1]; ++k) {
         const int r = row_index[static_cast<size_t>(k)];

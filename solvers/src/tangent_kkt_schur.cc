@@ -14,8 +14,15 @@ namespace orthodyn {
 // their joint rows (metres, or none) and the inverse masses of the bodies, and only Ŝ (unit
 // diagonal) gives a pivot size that means the same in every unit system. A row whose diagonal is
 // not positive has no weight at all (its Jacobian row vanishes) and fails here.
+double* TangentKktSolver::SchurValues() {
+  return use_simplicial_ ? simplicial_.values() : cholmod_.values();
+}
+const double* TangentKktSolver::SchurValues() const {
+  return use_simplicial_ ? simplicial_.values() : cholmod_.values();
+}
+
 FactorStatus TangentKktSolver::FillSchur() {
-  double* values = cholmod_.values();
+  double* values = SchurValues();
   std::fill_n(values, structure_->row_index.size(), 0.0);
   for (const KktStructure::Coupling& c : structure_->couplings) {
     const auto& A_r = A_[static_cast<size_t>(c.row_joint)];
@@ -23,8 +30,9 @@ FactorStatus TangentKktSolver::FillSchur() {
     const auto m_r = A_r.rows();
     const auto m_c = Y_c.cols();
     auto block = block_.topLeftCorner(m_r, m_c);
-    block.noalias() = A_r.middleCols<kTangentDim>(kTangentDim * c.row_slot) *
-                      Y_c.middleRows<kTangentDim>(kTangentDim * c.col_slot);
+    // Coefficient-wise: blocks of a few rows by 6 are far below where a blocked product pays.
+    block.noalias() = A_r.middleCols<kTangentDim>(kTangentDim * c.row_slot)
+                          .lazyProduct(Y_c.middleRows<kTangentDim>(kTangentDim * c.col_slot));
     for (Eigen::Index ci = 0; ci < m_c; ++ci) {
       const int start = c.col_start[static_cast<size_t>(ci)];
       for (Eigen::Index ri = c.diagonal() ? ci : 0; ri < m_r; ++ri) {
@@ -80,7 +88,8 @@ void TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
     }
   }
   mu_rhs_.array() *= scale_.array();
-  CheckSolve(cholmod_.Solve(mu_rhs_.data(), mu->data()));
+  CheckSolve(use_simplicial_ ? simplicial_.Solve(mu_rhs_.data(), mu->data())
+                             : cholmod_.Solve(mu_rhs_.data(), mu->data()));
   mu->array() *= scale_.array();
   for (int j = 0; j < model.num_joints(); ++j) {
     const Joint& joint = model.joint(JointIndex(j));

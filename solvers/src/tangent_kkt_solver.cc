@@ -24,14 +24,21 @@ constexpr int kOrthK[kOrthonormalityRows] = {0, 0, 0, 1, 1, 2};
 constexpr int kOrthL[kOrthonormalityRows] = {0, 1, 2, 1, 2, 2};
 
 // A = G T for one body block: T ν = vec([Q j(ω) | R v]), so the ω columns are −Σ_k (G_{r_k} Q)
-// j(e_k) and the v columns G_a R.
+// j(e_k) and the v columns G_a R. Row by row in fixed-size arithmetic: a joint has a handful of
+// rows, and a dynamic-size product per row block costs more in dispatch than in flops.
 void TangentJacobian(const Eigen::Ref<const Eigen::MatrixXd>& G, const Mat3& Q, const Mat3& R,
                      Eigen::Ref<Eigen::MatrixXd> A) {
-  A.leftCols<3>().setZero();
-  for (int k = 0; k < 3; ++k) {
-    A.leftCols<3>().noalias() -= (G.middleCols<3>(3 * k) * Q) * Skew(Vec3::Unit(k));
+  using Row3 = Eigen::Matrix<double, 1, 3>;
+  for (Eigen::Index i = 0; i < G.rows(); ++i) {
+    const Row3 h0 = G.block<1, 3>(i, 0) * Q;
+    const Row3 h1 = G.block<1, 3>(i, 3) * Q;
+    const Row3 h2 = G.block<1, 3>(i, 6) * Q;
+    // h_k j(e_k) summed over k: row k of j(e_k) is zero, so each term has two entries.
+    A(i, 0) = h1(2) - h2(1);
+    A(i, 1) = h2(0) - h0(2);
+    A(i, 2) = h0(1) - h1(0);
+    A.block<1, 3>(i, 3).noalias() = G.block<1, 3>(i, 9) * R;
   }
-  A.rightCols<3>().noalias() = G.middleCols<3>(9) * R;
 }
 
 // ⟨Z, T e_i⟩ for the six tangent directions: (vee(B − Bᵀ), Rᵀ z_a) with B = Qᵀ Z_R.
@@ -86,7 +93,8 @@ void MultiplyJointBlocks(const Model& model, const std::vector<Eigen::MatrixXd>&
 }  // namespace
 
 TangentKktSolver::TangentKktSolver(const Model& model,
-                                   std::shared_ptr<const KktStructure> structure)
+                                   std::shared_ptr<const KktStructure> structure,
+                                   SchurFactorization factorization)
     : model_(&model),
       structure_(std::move(structure)),
       cholmod_(structure_->use_augmented ? CholmodSolver::Factorization::kQuasiDefiniteLdlt
@@ -133,6 +141,13 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   } else if (structure_->num_rows > 0) {
     scale_.setOnes(structure_->num_rows);
     cholmod_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index);
+    use_simplicial_ =
+        factorization == SchurFactorization::kSimplicial ||
+        (factorization == SchurFactorization::kAuto && structure_->num_rows <= kSimplicialMaxRows);
+    if (use_simplicial_) {
+      simplicial_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index,
+                          cholmod_.permutation());
+    }
     // Equilibration reads S's diagonal at the first entry of each column (rows sorted, lower).
     for (int c = 0; c < structure_->num_rows; ++c) {
       ORTHODYN_DEMAND(
@@ -148,6 +163,7 @@ TangentKktSolver::TangentKktSolver(const Model& model,
 std::string TangentKktSolver::method() const {
   if (structure_->use_augmented) return "augmented quasi-definite LDLT (" + cholmod_.method() + ")";
   if (structure_->num_rows == 0) return "block-diagonal (no joint rows)";
+  if (use_simplicial_) return "Schur complement Cholesky (orthodyn simplicial, CHOLMOD ordering)";
   return "Schur complement Cholesky (" + cholmod_.method() + ")";
 }
 
@@ -198,8 +214,11 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
       const auto ib = static_cast<size_t>(b.value());
       TangentJacobian(G.middleCols<kBodyCoords>(kBodyCoords * k), Q_[ib], R_[ib], A);
       if (!structure_->use_augmented) {
-        Y = A.transpose();
-        M6_llt_[ib].solveInPlace(Y);
+        for (Eigen::Index c = 0; c < Y.cols(); ++c) {
+          Vec6 y = A.row(c).transpose();
+          M6_llt_[ib].solveInPlace(y);
+          Y.col(c) = y;
+        }
       }
     }
   }
@@ -210,7 +229,7 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
   } else {
     status = FillSchur();  // equilibrated: a row with a zero diagonal fails here already
   }
-  if (status.ok) status = cholmod_.Factorize();
+  if (status.ok) status = use_simplicial_ ? simplicial_.Factorize() : cholmod_.Factorize();
   if (status.ok) CheckPivots(&status);
   if (!status.ok) ThrowSingular(status, t);
 }
@@ -218,9 +237,9 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
 void TangentKktSolver::CheckSolve(const FactorStatus& status) const {
   if (status.ok) return;
   throw NumericalError(
-      fmt::format("t = {:.6g}: CHOLMOD could not solve with the factor of the {} × {} constraint "
-                  "matrix: {}",
-                  t_, cholmod_.size(), cholmod_.size(), status.message),
+      fmt::format(
+          "t = {:.6g}: could not solve with the factor of the {} × {} constraint matrix: {}", t_,
+          cholmod_.size(), cholmod_.size(), status.message),
       t_, "the constraint matrix");
 }
 

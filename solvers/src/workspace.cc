@@ -9,8 +9,9 @@
 namespace orthodyn {
 namespace internal {
 
-SolverScratch::SolverScratch(const Model& model, std::shared_ptr<const KktStructure> structure)
-    : inputs(model), kkt(model, std::move(structure)) {
+SolverScratch::SolverScratch(const Model& model, std::shared_ptr<const KktStructure> structure,
+                             SchurFactorization factorization)
+    : inputs(model), kkt(model, std::move(structure), factorization) {
   const Eigen::Index n = model.num_coordinates();
   const Eigen::Index m = model.num_joint_rows();
   const Eigen::Index n_orth = kOrthonormalityRows * model.num_bodies();
@@ -36,7 +37,8 @@ Workspace::Workspace(const Model& model, std::shared_ptr<const KktStructure> str
                      WorkspaceOptions options)
     : model_(&model),
       options_(options),
-      scratch_(std::make_unique<internal::SolverScratch>(model, std::move(structure))) {
+      scratch_(std::make_unique<internal::SolverScratch>(model, std::move(structure),
+                                                         options.schur_factorization)) {
   xddot.setZero(model.num_coordinates());
   mu.setZero(model.num_joint_rows());
   if (options_.compute_lambda) Lambda.assign(static_cast<size_t>(model.num_bodies()), Mat3::Zero());
@@ -49,6 +51,10 @@ void Workspace::CheckBelongsTo(const Model& model) const {
 }
 
 std::string Workspace::solver_method() const { return scratch_->kkt.method(); }
+SchurFactorization Workspace::schur_factorization() const {
+  return scratch_->kkt.uses_simplicial() ? SchurFactorization::kSimplicial
+                                         : SchurFactorization::kCholmod;
+}
 int Workspace::num_symbolic_analyses() const { return scratch_->kkt.num_analyses(); }
 int Workspace::num_numeric_factorizations() const { return scratch_->kkt.num_factorizations(); }
 double Workspace::last_relative_residual() const { return scratch_->kkt.last_relative_residual(); }

@@ -64,14 +64,22 @@ Model BusyChain() {
   return std::move(builder).Build();
 }
 
-TEST(Allocation, RattleStepsAndForwardDynamicsAllocateNothing) {
+// Both factorizations of the joint rows' Schur complement (CHOLMOD and the in-house simplicial
+// one that small scenes take) keep their workspaces between calls.
+class AllocationByFactorization : public ::testing::TestWithParam<SchurFactorization> {};
+
+TEST_P(AllocationByFactorization, RattleStepsAndForwardDynamicsAllocateNothing) {
   const Model model = BusyChain();
   const JointSpace space(model);
   State s(model);
   Eigen::VectorXd q = Eigen::VectorXd::Constant(space.num_positions(), 0.1);
   space.SetState(q, Eigen::VectorXd::Constant(space.num_velocities(), 0.2), &s);
-  Rattle rattle(model);
-  Workspace ws(model);
+  WorkspaceOptions options;
+  options.schur_factorization = GetParam();
+  Rattle rattle(model, RattleOptions{}, options);
+  Workspace ws(model, options);
+  ASSERT_EQ(ws.schur_factorization(), GetParam());
+  ASSERT_EQ(rattle.workspace().schur_factorization(), GetParam());
   rattle.Step(&s, 1e-3);  // the first step sizes CHOLMOD's own workspaces
   CalcForwardDynamics(model, s, &ws);
   const long before = allocations.load();
@@ -79,6 +87,29 @@ TEST(Allocation, RattleStepsAndForwardDynamicsAllocateNothing) {
   for (int n = 0; n < 20; ++n) CalcForwardDynamics(model, s, &ws);
   EXPECT_EQ(allocations.load() - before, 0);
   EXPECT_GT(rattle.stats().steps, 200);
+}
+
+INSTANTIATE_TEST_SUITE_P(Schur, AllocationByFactorization,
+                         ::testing::Values(SchurFactorization::kCholmod,
+                                           SchurFactorization::kSimplicial));
+
+// Forward dynamics through the joint-space API, output-argument form, at a new (q, v, τ) each
+// call.
+TEST(Allocation, RobotForwardDynamicsAllocatesNothing) {
+  const Robot robot = Robot::FromUrdfFile(ORTHODYN_BUNDLED_ARM);
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(6, -0.5, 0.5);
+  const Eigen::VectorXd v = Eigen::VectorXd::Constant(6, 0.2);
+  const Eigen::VectorXd tau = Eigen::VectorXd::LinSpaced(6, 2.0, -2.0);
+  Eigen::VectorXd qdd;
+  robot.ForwardDynamics(q, v, tau, &qdd);
+  const long before = allocations.load();
+  for (int n = 0; n < 50; ++n) {
+    q(n % 6) += 1e-3;
+    robot.ForwardDynamics(q, v, tau, &qdd);
+  }
+  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_TRUE(qdd.allFinite());
+  EXPECT_EQ(qdd.size(), 6);
 }
 
 // The joint-space API's stepping loop, with efforts and the energy balance, on the bundled arm

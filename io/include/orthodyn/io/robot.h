@@ -218,6 +218,13 @@ class ORTHODYN_EXPORT Robot {
                                   const Eigen::VectorXd& tau, const BasePose& base,
                                   const BaseTwist& base_twist,
                                   BaseAcceleration* base_acceleration) const;
+  /// The same into *qdd (resized only when its size differs): allocates nothing once warmed up.
+  void ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                       const Eigen::VectorXd& tau, Eigen::VectorXd* qdd) const;
+  void ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                       const Eigen::VectorXd& tau, const BasePose& base,
+                       const BaseTwist& base_twist, BaseAcceleration* base_acceleration,
+                       Eigen::VectorXd* qdd) const;
 
   const State& state() const;
   const IntegratorStats& stats() const;

@@ -10,11 +10,26 @@
 #include "orthodyn/export.h"
 #include "orthodyn/solvers/cholmod_solver.h"
 #include "orthodyn/solvers/kkt_structure.h"
+#include "orthodyn/solvers/simplicial_cholesky.h"
 
 namespace orthodyn {
 
 class Model;
 class JointInputs;
+
+/// Which factorization serves S on the Schur path. Both eliminate in CHOLMOD's fill-reducing
+/// order; they differ in per-call overhead, which dominates below a few hundred rows.
+enum class SchurFactorization {
+  /// SimplicialCholesky up to kSimplicialMaxRows joint rows, CHOLMOD above.
+  kAuto,
+  kCholmod,
+  kSimplicial,
+};
+
+/// The largest S that kAuto gives to SimplicialCholesky. Chain/ForwardDynamics with
+/// --benchmark_filter='Chain/ForwardDynamics' and WorkspaceOptions::schur_factorization set
+/// either way puts the crossover above this; CHOLMOD's supernodes only pay on larger fronts.
+inline constexpr int kSimplicialMaxRows = 5000;
 
 /// Solves the saddle-point system of the paper's equations at a configuration x̄,
 ///
@@ -42,7 +57,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// S = A M₆⁻¹ Aᵀ (Cholesky). When some body has a zero principal moment, M₆ is singular and the
   /// reduced system is solved instead as [M₆ + w AᵀA, Aᵀ; A, −δI] with CHOLMOD's LDLᵀ and two steps
   /// of iterative refinement against δ = 0 (DESIGN §3, augmented mass); method() says which.
-  TangentKktSolver(const Model& model, std::shared_ptr<const KktStructure> structure);
+  TangentKktSolver(const Model& model, std::shared_ptr<const KktStructure> structure,
+                   SchurFactorization factorization = SchurFactorization::kAuto);
 
   /// Evaluates the joint Jacobians at x (`inputs` bound to x) and factors S.
   /// @throws NumericalError at time t naming the joints or the body whose rows are dependent,
@@ -70,7 +86,11 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// How the reduced system is solved, for reports.
   std::string method() const;
   int num_analyses() const { return cholmod_.num_analyses(); }
-  int num_factorizations() const { return cholmod_.num_factorizations(); }
+  int num_factorizations() const {
+    return cholmod_.num_factorizations() + simplicial_.num_factorizations();
+  }
+  /// True when S is factored by SimplicialCholesky rather than CHOLMOD.
+  bool uses_simplicial() const { return use_simplicial_; }
   const KktStructure& structure() const { return *structure_; }
   /// Augmented path: the last Solve's ‖K₀z − b‖∞ / (‖K₀‖∞ ‖z‖∞ + ‖b‖∞) on the equilibrated
   /// system when refinement stopped; 0 on the Schur path.
@@ -82,6 +102,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   const Model* model_;
   std::shared_ptr<const KktStructure> structure_;
   CholmodSolver cholmod_;
+  SimplicialCholesky simplicial_;  // the Schur path's factor when use_simplicial_
+  bool use_simplicial_ = false;
   std::vector<Mat3> R_;                   // R̄ per body
   std::vector<Mat3> Q_;                   // R̄⁻ᵀ per body
   std::vector<Mat6> M6_;                  // per body: Tᵀ M T at R̄
@@ -112,6 +134,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   [[noreturn]] void ThrowSingular(const FactorStatus& status, double t) const;
   std::string ElementOfRow(int row) const;
   // tangent_kkt_schur.cc
+  double* SchurValues();
+  const double* SchurValues() const;
   FactorStatus FillSchur();
   void SolveSchur(Eigen::VectorXd* mu);
   // tangent_kkt_augmented.cc

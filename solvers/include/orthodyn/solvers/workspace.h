@@ -8,6 +8,7 @@
 #include "orthodyn/core/types.h"
 #include "orthodyn/export.h"
 #include "orthodyn/solvers/kkt_structure.h"
+#include "orthodyn/solvers/tangent_kkt_solver.h"
 
 namespace orthodyn {
 
@@ -21,6 +22,8 @@ struct SolverScratch;
 struct WorkspaceOptions {
   /// Recover the orthonormality multipliers Λ (one symmetric 3×3 per body) in forward dynamics.
   bool compute_lambda = false;
+  /// Which factorization serves the joint rows' Schur complement (tangent_kkt_solver.h).
+  SchurFactorization schur_factorization = SchurFactorization::kAuto;
 };
 
 /// Every buffer one simulation needs, sized from the Model at construction, which also runs the
@@ -48,6 +51,9 @@ class ORTHODYN_EXPORT Workspace {
   /// How the joint-row system is solved ("Schur complement Cholesky (supernodal)", "augmented
   /// quasi-definite LDLT (simplicial)", ...), for reports.
   std::string solver_method() const;
+  /// The factorization the joint rows' Schur complement actually got: kCholmod or kSimplicial
+  /// (kAuto resolved by size), kCholmod also on the augmented path and without joint rows.
+  SchurFactorization schur_factorization() const;
   int num_symbolic_analyses() const;
   int num_numeric_factorizations() const;
   /// The augmented path's last solve: ‖K₀z − b‖∞ / (‖K₀‖∞ ‖z‖∞ + ‖b‖∞) after refinement stopped

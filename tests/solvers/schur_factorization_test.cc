@@ -1,0 +1,174 @@
+// The two factorizations of the joint rows' Schur complement (WorkspaceOptions::
+// schur_factorization) solve the same system in the same elimination order: on every scene they
+// must give the same accelerations and multipliers up to rounding, and RATTLE the same trajectory.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "orthodyn/core/joint_space.h"
+#include "orthodyn/core/model.h"
+#include "orthodyn/core/state.h"
+#include "orthodyn/io/urdf_loader.h"
+#include "orthodyn/joints/registry.h"
+#include "orthodyn/solvers/forward_dynamics.h"
+#include "orthodyn/solvers/rattle.h"
+#include "orthodyn/solvers/workspace.h"
+#include "testing/chains.h"
+#include "testing/scenes.h"
+#include "testing/shared_robots.h"
+
+namespace orthodyn {
+namespace {
+
+// Same order, different rounding: the results differ by about n ε κ(Ŝ) relative, with n the
+// joint rows and κ(Ŝ) the equilibrated S's condition number; the scenes below have n ≤ 200 and
+// κ(Ŝ) well below 1e4, so 1e-9 leaves a wide margin and still catches any wrong entry.
+constexpr double kAgreement = 1e-9;
+
+Workspace MakeWorkspace(const Model& model, SchurFactorization factorization) {
+  WorkspaceOptions options;
+  options.schur_factorization = factorization;
+  return Workspace(model, options);
+}
+
+void ExpectSameForwardDynamics(const Model& model, const State& s, const std::string& scene) {
+  Workspace cholmod = MakeWorkspace(model, SchurFactorization::kCholmod);
+  Workspace simplicial = MakeWorkspace(model, SchurFactorization::kSimplicial);
+  ASSERT_EQ(cholmod.schur_factorization(), SchurFactorization::kCholmod) << scene;
+  ASSERT_EQ(simplicial.schur_factorization(), SchurFactorization::kSimplicial) << scene;
+  CalcForwardDynamics(model, s, &cholmod);
+  CalcForwardDynamics(model, s, &simplicial);
+  const double scale = 1.0 + cholmod.xddot.cwiseAbs().maxCoeff();
+  const double difference = (cholmod.xddot - simplicial.xddot).cwiseAbs().maxCoeff();
+  EXPECT_LE(difference, kAgreement * scale) << scene;
+  const double mu_scale = 1.0 + cholmod.mu.cwiseAbs().maxCoeff();
+  EXPECT_LE((cholmod.mu - simplicial.mu).cwiseAbs().maxCoeff(), kAgreement * mu_scale) << scene;
+  std::printf("%s: %d joint rows, max |Δẍ| = %.2e (|ẍ| ≤ %.2e)\n", scene.c_str(),
+              model.num_joint_rows(), difference, scale - 1.0);
+}
+
+State RandomJointState(const Model& model, std::mt19937& rng) {
+  const JointSpace space(model);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd q(space.num_positions()), v(space.num_velocities());
+  for (Eigen::Index k = 0; k < q.size(); ++k) q(k) = 0.5 * u(rng);
+  for (Eigen::Index k = 0; k < v.size(); ++k) v(k) = u(rng);
+  State s(model);
+  space.SetState(q, v, &s);
+  return s;
+}
+
+// Every body at a random pose and velocity: off the joints' manifold, which forward dynamics
+// does not need.
+State RandomBodyState(const Model& model, std::mt19937& rng) {
+  State s(model);
+  for (int b = 0; b < model.num_bodies(); ++b) {
+    s.SetBody(BodyIndex(b), testing::RandomRotation(rng), testing::RandomVector(rng, 0.3),
+              testing::RandomVector(rng), testing::RandomVector(rng));
+  }
+  return s;
+}
+
+TEST(SchurFactorization, BothAgreeOnTheHeavyTop) {
+  const Model model = testing::HeavyTop();
+  ExpectSameForwardDynamics(model, testing::SpinningTop(model), "heavy top");
+}
+
+TEST(SchurFactorization, BothAgreeOnRandomChainsOfEveryJointType) {
+  std::mt19937 rng(11);
+  for (int n : {1, 7, 40}) {
+    const auto links =
+        testing::RandomChain(n, {"revolute", "prismatic", "universal", "spherical"}, rng);
+    const Model model = testing::BuildChainModel(links, Vec3(0, 0, -9.81));
+    ExpectSameForwardDynamics(model, RandomJointState(model, rng),
+                              "random chain of " + std::to_string(n));
+  }
+}
+
+// A closed loop (crank, coupler, rocker: revolute–spherical–spherical–revolute), where the
+// ordering makes fill that a tree does not, at a configuration off the loop's manifold.
+TEST(SchurFactorization, BothAgreeOnAClosedLoop) {
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  ModelBuilder builder;
+  const Mat3 I = Vec3(0.02, 0.03, 0.01).asDiagonal();
+  const BodyIndex crank = builder.AddBody(Body("crank", 1.0, Vec3(0, 0, 0.1), I));
+  const BodyIndex coupler = builder.AddBody(Body("coupler", 0.5, Vec3(0.2, 0, 0), I));
+  const BodyIndex rocker = builder.AddBody(Body("rocker", 0.8, Vec3(0, 0, 0.15), I));
+  auto add = [&](const std::string& name, const std::string& type, BodyIndex a, BodyIndex b,
+                 const Vec3& p_a, const Vec3& p_b) {
+    JointSpec spec;
+    spec.name = name;
+    spec.type = type;
+    spec.bodies = {a, b};
+    spec.axis = Vec3::UnitY();
+    spec.X_PJ.col(3) = p_a;
+    spec.X_CJ.col(3) = p_b;
+    builder.AddJoint(registry.Create(spec));
+  };
+  add("ground-crank", "revolute", kWorld, crank, Vec3::Zero(), Vec3::Zero());
+  add("crank-coupler", "spherical", crank, coupler, Vec3(0, 0, 0.2), Vec3::Zero());
+  add("coupler-rocker", "spherical", coupler, rocker, Vec3(0.4, 0, 0), Vec3(0, 0, 0.3));
+  add("rocker-ground", "revolute", rocker, kWorld, Vec3::Zero(), Vec3(0.4, 0, -0.1));
+  builder.SetGravity(Vec3(0, 0, -9.81));
+  const Model model = std::move(builder).Build();
+  std::mt19937 rng(5);
+  ExpectSameForwardDynamics(model, RandomBodyState(model, rng), "closed loop");
+}
+
+// Every shared robot (trees with branches, the panda's mimic coupling row), with a fixed base and
+// a floating one. The floating robot takes the fixed one's joint state with its root at the
+// origin, so that both are on their joints' manifold (random body poses make S of a robot with
+// light fingers far worse conditioned than any state it can reach).
+TEST(SchurFactorization, BothAgreeOnTheSharedRobots) {
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  std::mt19937 rng(3);
+  for (const auto& entry : std::filesystem::directory_iterator(testing::kSharedRobots)) {
+    if (entry.path().extension() != ".urdf") continue;
+    const std::string name = entry.path().stem().string();
+    const UrdfModel fixed = LoadUrdfFile(entry.path(), registry);
+    const State fixed_state = RandomJointState(fixed.model, rng);
+    ExpectSameForwardDynamics(fixed.model, fixed_state, name);
+    UrdfOptions options;
+    options.floating_base = true;
+    const UrdfModel floating = LoadUrdfFile(entry.path(), registry, options);
+    State s(floating.model);
+    for (int b = 0; b < floating.model.num_bodies(); ++b) {
+      const auto same = fixed.model.FindBody(floating.model.body(BodyIndex(b)).name());
+      if (!same) continue;  // the root: at rest at the origin
+      s.x.segment<kBodyCoords>(kBodyCoords * b) =
+          fixed_state.x.segment<kBodyCoords>(kBodyCoords * same->value());
+      s.xdot.segment<kBodyCoords>(kBodyCoords * b) =
+          fixed_state.xdot.segment<kBodyCoords>(kBodyCoords * same->value());
+    }
+    ExpectSameForwardDynamics(floating.model, s, name + " (floating)");
+  }
+}
+
+// RATTLE's Newton and projections through either factor: the same trajectory to rounding.
+TEST(SchurFactorization, RattleFollowsTheSameTrajectoryWithEither) {
+  std::mt19937 rng(8);
+  const auto links = testing::RandomChain(12, {"revolute", "universal", "spherical"}, rng);
+  const Model model = testing::BuildChainModel(links, Vec3(0, 0, -9.81));
+  const State start = RandomJointState(model, rng);
+  State a = start, b = start;
+  WorkspaceOptions cholmod, simplicial;
+  cholmod.schur_factorization = SchurFactorization::kCholmod;
+  simplicial.schur_factorization = SchurFactorization::kSimplicial;
+  Rattle ra(model, RattleOptions{}, cholmod), rb(model, RattleOptions{}, simplicial);
+  for (int n = 0; n < 200; ++n) {
+    ra.Step(&a, 1e-3);
+    rb.Step(&b, 1e-3);
+  }
+  // Rounding differences are amplified by the chain's sensitivity over 0.2 s (a Lyapunov
+  // factor of order e^(λ t) with λ of a few per second): far below 1e-9 still.
+  EXPECT_LE((a.x - b.x).cwiseAbs().maxCoeff(), kAgreement);
+  EXPECT_LE((a.xdot - b.xdot).cwiseAbs().maxCoeff(),
+            kAgreement * (1.0 + a.xdot.cwiseAbs().maxCoeff()));
+}
+
+}  // namespace
+}  // namespace orthodyn
