@@ -53,6 +53,7 @@ BaseState ParseBaseState(const RobotArguments& args) {
 Robot LoadRobot(const RobotArguments& args) {
   RobotOptions options;
   options.urdf.floating_base = args.floating_base;
+  options.rattle.track_energy = true;  // the simulate summary reports the energy balance
   Robot robot = Robot::FromUrdfFile(args.file, options);
   if (args.floating_base && !robot.floating_base() &&
       (args.base_pose_given() || args.base_twist_given())) {

@@ -39,6 +39,7 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
   for (const auto& element : model.force_elements()) {
     velocity_dependent_forces_ = velocity_dependent_forces_ || element->depends_on_velocity();
   }
+  if (!velocity_dependent_forces_) end_force_.setZero(model.num_coordinates());
 }
 
 void Rattle::Restart() {
@@ -46,6 +47,7 @@ void Rattle::Restart() {
   stats_.symbolic_analyses = ws_.num_symbolic_analyses();
   factorizations_before_run_ = ws_.num_numeric_factorizations();
   started_ = false;
+  end_force_valid_ = false;
 }
 
 void Rattle::FactorAt(const State& state) {
@@ -132,7 +134,8 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   const Model& model = *model_;
   internal::SolverScratch& ws = ws_.scratch();
   // The factor is reused from the previous step unless the caller moved the state.
-  if (state->x != ws.x_factored) FactorAt(*state);
+  const bool moved = state->x != ws.x_factored;
+  if (moved) FactorAt(*state);
 
   const double t = state->t;
   // Round-off floors of the joint rows (RattleOptions): ε (|G_i| |x| + max(1, max |x|)) with G
@@ -144,7 +147,14 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   // First half kick and drift. Start from u = ẋ + h/2 ẍ, the solution of the KKT system at x_n
   // with right-hand side (M ẋ + h/2 f, h/2 γ); Newton corrections (0, −Φ/h) keep its first block.
   ws.inputs.Bind(state->x, &state->xdot, t, &state->reference_positions);
-  CalcGeneralizedForces(model, *state, ws.f);
+  // Unmoved since the last step ended (or since a rejected attempt from here): the kept force
+  // was evaluated at this very configuration and time.
+  const bool reuse_force = end_force_valid_ && !moved && end_force_t_ == t;
+  if (reuse_force) {
+    ws.f = end_force_;
+  } else {
+    CalcGeneralizedForces(model, *state, ws.f);
+  }
   if (extra_force != nullptr) ws.f += *extra_force;
   MultiplyMassMatrix(model, state->xdot, ws.rhs);
   ws.rhs.noalias() += (0.5 * h) * ws.f;
@@ -223,6 +233,11 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   FactorAt(*state);
   ws.inputs.Bind(state->x, &state->xdot, state->t, &state->reference_positions);
   CalcGeneralizedForces(model, *state, ws.f);
+  if (!velocity_dependent_forces_) {
+    end_force_ = ws.f;
+    end_force_t_ = state->t;
+    end_force_valid_ = true;
+  }
   if (extra_force != nullptr) ws.f += *extra_force;
   MultiplyMassMatrix(model, ws.u, ws.rhs);
   ws.rhs.noalias() += (0.5 * h) * ws.f;

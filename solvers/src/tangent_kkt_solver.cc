@@ -141,9 +141,12 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   } else if (structure_->num_rows > 0) {
     scale_.setOnes(structure_->num_rows);
     cholmod_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index);
-    use_simplicial_ =
-        factorization == SchurFactorization::kSimplicial ||
-        (factorization == SchurFactorization::kAuto && structure_->num_rows <= kSimplicialMaxRows);
+    // CHOLMOD's analysis goes supernodal only when its flops per factor entry say dense kernels
+    // pay; when it does not, ours does the same elimination with less bookkeeping.
+    const bool cholmod_simplicial = cholmod_.method() == "simplicial";
+    use_simplicial_ = factorization == SchurFactorization::kSimplicial ||
+                      (factorization == SchurFactorization::kAuto &&
+                       (cholmod_simplicial || structure_->num_rows <= kSimplicialMaxRows));
     if (use_simplicial_) {
       simplicial_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index,
                           cholmod_.permutation());

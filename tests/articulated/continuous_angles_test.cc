@@ -122,7 +122,9 @@ TEST(ContinuousAngles, ASpringDrivenThroughPiHasASmoothForce) {
   const JointSpace space(model);
   State s(model);
   space.SetState(Eigen::VectorXd::Constant(1, 2.5), Eigen::VectorXd::Constant(1, 1.0), &s);
-  Rattle rattle(model);
+  RattleOptions options;
+  options.track_energy = true;
+  Rattle rattle(model, options);
   const double h = 1e-3;
   Eigen::VectorXd q, f(model.num_coordinates()), tau(1);
   Eigen::VectorXd q_prev;

@@ -111,6 +111,39 @@ BENCHMARK(BM_ChainForwardDynamics)
     ->Arg(10000)
     ->Unit(benchmark::kMicrosecond);
 
+// The same with the Schur complement's factorization forced either way: where kAuto's size
+// threshold (kSimplicialMaxRows) comes from.
+void BM_ChainForwardDynamicsBy(benchmark::State& bench, SchurFactorization factorization) {
+  const Model model = RevoluteChain(static_cast<int>(bench.range(0)));
+  const State s = DisplacedChain(model);
+  WorkspaceOptions options;
+  options.schur_factorization = factorization;
+  Workspace ws(model, options);
+  for (auto _ : bench) {
+    CalcForwardDynamics(model, s, &ws);
+    benchmark::DoNotOptimize(ws.xddot.data());
+  }
+  bench.counters["time_per_body"] = benchmark::Counter(
+      static_cast<double>(bench.range(0)),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, cholmod, SchurFactorization::kCholmod)
+    ->Name("Chain/ForwardDynamics/cholmod")
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, simplicial, SchurFactorization::kSimplicial)
+    ->Name("Chain/ForwardDynamics/simplicial")
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMicrosecond);
+
 void BM_ChainRattleStep(benchmark::State& bench) {
   const Model model = RevoluteChain(static_cast<int>(bench.range(0)));
   State s = DisplacedChain(model);

@@ -155,7 +155,9 @@ TEST(RobotSimulation, TwoSecondsUnderGravityStayOnTheManifold) {
   ORTHODYN_REQUIRE_SHARED_ROBOTS();
   for (const char* name : kAllRobots) {
     SCOPED_TRACE(name);
-    Robot robot = Robot::FromUrdfFile(kRobots / name);
+    RobotOptions options;
+    options.rattle.track_energy = true;
+    Robot robot = Robot::FromUrdfFile(kRobots / name, options);
     const int n = robot.num_positions();
     Eigen::VectorXd q0 = Eigen::VectorXd::Zero(n);
     for (int k = 0; k < n; ++k) q0(k) = 0.3 * std::sin(1.0 + k);
@@ -191,7 +193,9 @@ TEST(RobotSimulation, EnergyBalanceDriftIsSecondOrder) {
     SCOPED_TRACE(name);
     double drift[2];
     for (int level = 0; level < 2; ++level) {
-      Robot robot = Robot::FromUrdfFile(kRobots / name);
+      RobotOptions options;
+      options.rattle.track_energy = true;
+      Robot robot = Robot::FromUrdfFile(kRobots / name, options);
       const int n = robot.num_positions();
       Eigen::VectorXd q0(n);
       for (int k = 0; k < n; ++k) q0(k) = 0.3 * std::sin(1.0 + k);

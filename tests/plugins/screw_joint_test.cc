@@ -440,7 +440,9 @@ TEST(ScrewJoint, RattleKeepsTheNutOnTheThread) {
   const Nut nut;
   const Model& model = *nut.model;
   State state = nut.At(0.0);
-  Rattle rattle(model);
+  RattleOptions options;
+  options.track_energy = true;
+  Rattle rattle(model, options);
   JointInputs inputs(model);
   Eigen::VectorXd phi(model.num_joint_rows());
   const double h = 1e-3;

@@ -44,7 +44,8 @@ struct BaseAcceleration {
 /// O(h²) error of the quadrature.
 struct EnergyBalance {
   bool conservative = true;  ///< no damper and no effort so far
-  /// Tracked when RattleOptions::track_energy (the default); otherwise all zero.
+  /// Tracked when RobotOptions::rattle.track_energy is set (off by default: it costs the
+  /// element and effort power every step); otherwise all zero.
   double initial = 0.0;    ///< E₀ (kinetic + gravity), J
   double work = 0.0;       ///< W(t) so far, J (≤ 0 for dampers)
   double max_drift = 0.0;  ///< largest |E − E₀ − W| after a step, J

@@ -53,8 +53,9 @@ struct RattleOptions {
   /// A step whose Newton iteration does not converge is rejected (the state is left as it was)
   /// and taken as two half steps, down to h / 2^max_step_halvings; only then Step throws.
   int max_step_halvings = 6;
-  /// Track the energy error every step (where energy is defined).
-  bool track_energy = true;
+  /// Track the energy error every step (where energy is defined): an output, so computed only
+  /// when asked (DESIGN §6), at one energy evaluation per step.
+  bool track_energy = false;
 };
 
 /// RATTLE on X (DESIGN §4): second order, symplectic, time-reversible; position and velocity
@@ -117,6 +118,12 @@ class ORTHODYN_EXPORT Rattle {
   bool started_ = false;
   std::int64_t factorizations_before_run_ = 0;  // the Workspace's count when the run began
   bool velocity_dependent_forces_ = false;
+  // Without velocity-dependent elements the force at the end of a step is the force at the start
+  // of the next (same x and t); it is kept, with where it was evaluated, so that a step evaluates
+  // the elements once.
+  Eigen::VectorXd end_force_;
+  double end_force_t_ = 0.0;
+  bool end_force_valid_ = false;
 };
 
 }  // namespace orthodyn

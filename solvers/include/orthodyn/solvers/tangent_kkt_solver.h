@@ -18,18 +18,21 @@ class Model;
 class JointInputs;
 
 /// Which factorization serves S on the Schur path. Both eliminate in CHOLMOD's fill-reducing
-/// order; they differ in per-call overhead, which dominates below a few hundred rows.
+/// order; they differ in per-call overhead, which dominates on the small, sparse fronts of
+/// articulated robots.
 enum class SchurFactorization {
-  /// SimplicialCholesky up to kSimplicialMaxRows joint rows, CHOLMOD above.
+  /// SimplicialCholesky where CHOLMOD's own analysis would factor simplicially, or S has at most
+  /// kSimplicialMaxRows rows; CHOLMOD (supernodal) otherwise.
   kAuto,
   kCholmod,
   kSimplicial,
 };
 
-/// The largest S that kAuto gives to SimplicialCholesky. Chain/ForwardDynamics with
-/// --benchmark_filter='Chain/ForwardDynamics' and WorkspaceOptions::schur_factorization set
-/// either way puts the crossover above this; CHOLMOD's supernodes only pay on larger fronts.
-inline constexpr int kSimplicialMaxRows = 5000;
+/// Up to this size kAuto takes SimplicialCholesky even where CHOLMOD would go supernodal.
+/// Measured with orthodyn-bench --benchmark_filter='Chain/ForwardDynamics/(cholmod|simplicial)':
+/// the simplicial factor is 10–25% faster per call from 50 to 500 000 rows on chains; the bound
+/// keeps scenes with wide fronts (many loops) on CHOLMOD's supernodes, which pay there.
+inline constexpr int kSimplicialMaxRows = 1000;
 
 /// Solves the saddle-point system of the paper's equations at a configuration x̄,
 ///
