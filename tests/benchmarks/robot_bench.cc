@@ -1,14 +1,15 @@
 // Robot/ForwardDynamics/<name> and Robot/Step/<name> for every URDF in the shared robots folder,
 // the bundled arm and chain10 (bench_robots.h): the joint-space API end to end (URDF-order q, v, τ
 // in; q̈ out; one RATTLE step at 1 ms), the numbers to compare with joint-space engines. Every
-// robot, the legged ones too, has a fixed base and no <mimic> coupling, as joint-space engines
-// that weld a URDF's root and ignore <mimic> (MuJoCo) simulate it.
+// robot, the legged ones too, has a fixed base and no <mimic> coupling, so that each Robot/X
+// measures the system Peer/MuJoCo/X simulates (mujoco_peer_bench.h), registered next to it.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
 #include <string>
 
 #include "bench_robots.h"
+#include "mujoco_peer_bench.h"
 #include "orthodyn/io/robot.h"
 
 namespace orthodyn::bench {
@@ -55,7 +56,9 @@ const bool registered = [] {
   for (const RobotCase& c : FindRobots()) {
     benchmark::RegisterBenchmark(("Robot/ForwardDynamics/" + c.name).c_str(),
                                  BM_RobotForwardDynamics, c);
+    RegisterMuJoCoForwardDynamics(c);
     benchmark::RegisterBenchmark(("Robot/Step/" + c.name).c_str(), BM_RobotStep, c);
+    RegisterMuJoCoStep(c);
   }
   return true;
 }();
