@@ -7,6 +7,7 @@
 
 #include "orthodyn/core/model.h"
 #include "orthodyn/solvers/tangent_kkt_solver.h"
+#include "small_blocks.h"
 
 namespace orthodyn {
 
@@ -25,18 +26,22 @@ FactorStatus TangentKktSolver::FillSchur() {
   double* values = SchurValues();
   std::fill_n(values, structure_->row_index.size(), 0.0);
   for (const KktStructure::Coupling& c : structure_->couplings) {
-    const auto& A_r = A_[static_cast<size_t>(c.row_joint)];
-    const auto& Y_c = Y_[static_cast<size_t>(c.col_joint)];
+    const Eigen::MatrixXd& A_r = A_[static_cast<size_t>(c.row_joint)];
+    const Eigen::MatrixXd& Y_c = Y_[static_cast<size_t>(c.col_joint)];
     const auto m_r = A_r.rows();
     const auto m_c = Y_c.cols();
-    auto block = block_.topLeftCorner(m_r, m_c);
-    // Coefficient-wise: blocks of a few rows by 6 are far below where a blocked product pays.
-    block.noalias() = A_r.middleCols<kTangentDim>(kTangentDim * c.row_slot)
-                          .lazyProduct(Y_c.middleRows<kTangentDim>(kTangentDim * c.col_slot));
+    // S_rc += A_r,b Y_c,b straight into the factor's values: blocks of a few rows by 6 are far
+    // below where any blocked product pays, and the scatter needs no temporary.
+    const double* a = A_r.data() + m_r * kTangentDim * c.row_slot;  // column-major, m_r × 6
+    const Eigen::Index y_stride = Y_c.rows();
+    const double* y = Y_c.data() + kTangentDim * c.col_slot;  // column-major, 6 × m_c
     for (Eigen::Index ci = 0; ci < m_c; ++ci) {
-      const int start = c.col_start[static_cast<size_t>(ci)];
+      const double* y_col = y + y_stride * ci;
+      double* out = values + c.col_start[static_cast<size_t>(ci)];
       for (Eigen::Index ri = c.diagonal() ? ci : 0; ri < m_r; ++ri) {
-        values[start + ri] += block(ri, ci);
+        double sum = 0.0;
+        for (int k = 0; k < kTangentDim; ++k) sum += a[ri + m_r * k] * y_col[k];
+        out[ri] += sum;
       }
     }
   }
@@ -83,8 +88,9 @@ void TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;
-      rhs.noalias() -= A_[static_cast<size_t>(j)].middleCols<kTangentDim>(kTangentDim * k) *
-                       nu_[static_cast<size_t>(b.value())];
+      internal::SubtractColumnBlockTimes<kTangentDim>(A_[static_cast<size_t>(j)], kTangentDim * k,
+                                                      nu_[static_cast<size_t>(b.value())].data(),
+                                                      rhs.data());
     }
   }
   mu_rhs_.array() *= scale_.array();
@@ -97,8 +103,9 @@ void TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;
-      nu_[static_cast<size_t>(b.value())].noalias() +=
-          Y_[static_cast<size_t>(j)].middleRows<kTangentDim>(kTangentDim * k) * mu_j;
+      internal::AddRowBlockTimes<kTangentDim>(Y_[static_cast<size_t>(j)], kTangentDim * k,
+                                              mu_j.data(),
+                                              nu_[static_cast<size_t>(b.value())].data());
     }
   }
 }

@@ -15,6 +15,7 @@
 #include "orthodyn/core/math.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/solvers/joint_inputs.h"
+#include "small_blocks.h"
 
 namespace orthodyn {
 namespace {
@@ -110,17 +111,14 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   normal_.assign(static_cast<size_t>(nb), Mat34::Zero());
   nu_.assign(static_cast<size_t>(nb), Vec6::Zero());
   residual_.assign(static_cast<size_t>(nb), Mat34::Zero());
-  int max_rows = 0;
   for (int j = 0; j < model.num_joints(); ++j) {
     const Joint& joint = model.joint(JointIndex(j));
     const int m = joint.num_rows();
     const int k = joint.num_bodies();
-    max_rows = std::max(max_rows, m);
     G_.emplace_back(Eigen::MatrixXd::Zero(m, kBodyCoords * k));
     A_.emplace_back(Eigen::MatrixXd::Zero(m, kTangentDim * k));
     Y_.emplace_back(Eigen::MatrixXd::Zero(kTangentDim * k, m));
   }
-  block_.setZero(max_rows, max_rows);
   sigma_.setZero(structure_->num_rows);
   mu_rhs_.setZero(structure_->num_rows);
 
@@ -279,9 +277,9 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;
-      const Eigen::Map<const Vec12> normal(normal_[static_cast<size_t>(b.value())].data());
-      sigma.noalias() -=
-          G_[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k) * normal;
+      internal::SubtractColumnBlockTimes<kBodyCoords>(
+          G_[static_cast<size_t>(j)], kBodyCoords * k,
+          normal_[static_cast<size_t>(b.value())].data(), sigma.data());
     }
   }
 

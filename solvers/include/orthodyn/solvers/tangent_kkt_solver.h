@@ -114,7 +114,6 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::vector<Eigen::MatrixXd> G_;        // per joint: m × 12 nb
   std::vector<Eigen::MatrixXd> A_;        // per joint: m × 6 nb, G T
   std::vector<Eigen::MatrixXd> Y_;        // per joint: 6 nb × m, M₆⁻¹ Aᵀ per body block
-  Eigen::MatrixXd block_;                 // scratch for one S block
   std::vector<Mat34> normal_;             // per body: the normal part [R S | 0]
   std::vector<Vec6> nu_;                  // per body: tangent velocity
   mutable std::vector<Mat34> residual_;   // per body: M u − r − Gᵀμ, for RecoverLambda
