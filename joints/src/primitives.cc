@@ -4,13 +4,6 @@ namespace orthodyn::primitives {
 
 namespace {
 
-// row += cᵀ ⊗ wᵀ: entry 3m + l gets c_m w_l (the derivative of wᵀ (X c) with respect to vec(X)).
-void AddKroneckerRow(const Vec4& c, const Vec3& w, Eigen::Ref<Eigen::MatrixXd> row) {
-  for (int m = 0; m < 4; ++m) {
-    for (int l = 0; l < 3; ++l) row(0, 3 * m + l) += c(m) * w(l);
-  }
-}
-
 // H += S ⊗ I₃ (S 4 × 4, H 12 × 12): the Hessian block of a product of two world vectors X c.
 void AddKroneckerIdentity(const Mat4& S, Eigen::Ref<Eigen::MatrixXd> H) {
   for (int n = 0; n < 4; ++n) {
@@ -43,18 +36,29 @@ double BilinearRow::Residual(const Eigen::Ref<const Mat34>& X_i,
   return A.dot(B) - kappa_;
 }
 
+namespace {
+
+// G(0, 3m + l) = a_m B_l + b_m A_l: the row ∂(AᵀB)/∂x_k for one body, written in one pass (the
+// blocks are single rows of a column-major G, so consecutive entries are a stride apart).
+void WriteBilinearRow(const Vec4& a, const Vec4& b, const Vec3& A, const Vec3& B,
+                      Eigen::Ref<Eigen::MatrixXd> G) {
+  double* out = G.data();
+  const Eigen::Index stride = G.outerStride();
+  for (int m = 0; m < 4; ++m) {
+    for (int l = 0; l < 3; ++l) out[stride * (3 * m + l)] = a(m) * B(l) + b(m) * A(l);
+  }
+}
+
+}  // namespace
+
 void BilinearRow::CalcJacobian(const Eigen::Ref<const Mat34>& X_i,
                                const Eigen::Ref<const Mat34>& X_j, Eigen::Ref<Eigen::MatrixXd> G_i,
                                Eigen::Ref<Eigen::MatrixXd> G_j) const {
   const Vec3 A = X_i * a_i_ + X_j * a_j_;
   const Vec3 B = X_i * b_i_ + X_j * b_j_;
   // ∂(AᵀB)/∂x_k = Bᵀ ∂A/∂x_k + Aᵀ ∂B/∂x_k, with ∂A/∂x_k = a_kᵀ ⊗ I₃.
-  G_i.setZero();
-  G_j.setZero();
-  AddKroneckerRow(a_i_, B, G_i);
-  AddKroneckerRow(b_i_, A, G_i);
-  AddKroneckerRow(a_j_, B, G_j);
-  AddKroneckerRow(b_j_, A, G_j);
+  WriteBilinearRow(a_i_, b_i_, A, B, G_i);
+  WriteBilinearRow(a_j_, b_j_, A, B, G_j);
 }
 
 double BilinearRow::CalcGamma(const Eigen::Ref<const Mat34>& Xdot_i,

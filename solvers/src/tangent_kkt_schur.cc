@@ -10,6 +10,39 @@
 #include "small_blocks.h"
 
 namespace orthodyn {
+namespace {
+
+// values[col_start[c] + r] += (A_b Y_b)(r, c) for one coupling block: A_b is the joint's m_r × 6
+// column block of the shared body (column-major), Y_b its 6 × m_c row block (column stride
+// y_stride). Only the lower part of a diagonal block is stored.
+template <int MR, int MC>
+void ScatterBlockProduct(const double* a, const double* y, int y_stride, bool diagonal,
+                         const int* col_start, double* values) {
+  const Eigen::Map<const Eigen::Matrix<double, MR, kTangentDim>> A(a);
+  const Eigen::Map<const Eigen::Matrix<double, kTangentDim, MC>, 0, Eigen::OuterStride<>> Y(
+      y, Eigen::OuterStride<>(y_stride));
+  const Eigen::Matrix<double, MR, MC> product = A.lazyProduct(Y);
+  for (int ci = 0; ci < MC; ++ci) {
+    double* out = values + col_start[ci];
+    for (int ri = diagonal ? ci : 0; ri < MR; ++ri) out[ri] += product(ri, ci);
+  }
+}
+
+// The same for a joint of unusual size (plugins), without a temporary.
+void ScatterBlockProductAnySize(const double* a, const double* y, int y_stride, bool diagonal,
+                                const int* col_start, double* values, int m_r, int m_c) {
+  for (int ci = 0; ci < m_c; ++ci) {
+    const double* y_col = y + static_cast<ptrdiff_t>(y_stride) * ci;
+    double* out = values + col_start[ci];
+    for (int ri = diagonal ? ci : 0; ri < m_r; ++ri) {
+      double sum = 0.0;
+      for (int k = 0; k < kTangentDim; ++k) sum += a[ri + m_r * k] * y_col[k];
+      out[ri] += sum;
+    }
+  }
+}
+
+}  // namespace
 
 // Fills Ŝ = D S D with D = diag(S)^{-1/2}, the equilibrated S: the rows of S carry the units of
 // their joint rows (metres, or none) and the inverse masses of the bodies, and only Ŝ (unit
@@ -28,21 +61,26 @@ FactorStatus TangentKktSolver::FillSchur() {
   for (const KktStructure::Coupling& c : structure_->couplings) {
     const Eigen::MatrixXd& A_r = A_[static_cast<size_t>(c.row_joint)];
     const Eigen::MatrixXd& Y_c = Y_[static_cast<size_t>(c.col_joint)];
-    const auto m_r = A_r.rows();
-    const auto m_c = Y_c.cols();
-    // S_rc += A_r,b Y_c,b straight into the factor's values: blocks of a few rows by 6 are far
-    // below where any blocked product pays, and the scatter needs no temporary.
-    const double* a = A_r.data() + m_r * kTangentDim * c.row_slot;  // column-major, m_r × 6
-    const Eigen::Index y_stride = Y_c.rows();
-    const double* y = Y_c.data() + kTangentDim * c.col_slot;  // column-major, 6 × m_c
-    for (Eigen::Index ci = 0; ci < m_c; ++ci) {
-      const double* y_col = y + y_stride * ci;
-      double* out = values + c.col_start[static_cast<size_t>(ci)];
-      for (Eigen::Index ri = c.diagonal() ? ci : 0; ri < m_r; ++ri) {
-        double sum = 0.0;
-        for (int k = 0; k < kTangentDim; ++k) sum += a[ri + m_r * k] * y_col[k];
-        out[ri] += sum;
-      }
+    const double* a = A_r.data() + A_r.rows() * kTangentDim * c.row_slot;  // m_r × 6
+    const double* y = Y_c.data() + kTangentDim * c.col_slot;               // 6 × m_c, stride
+    const bool diagonal = c.diagonal();
+    const int* col_start = c.col_start.data();
+    const auto m_r = static_cast<int>(A_r.rows());
+    const auto m_c = static_cast<int>(Y_c.cols());
+    const auto y_stride = static_cast<int>(Y_c.rows());
+    // The common joint sizes get fixed-size products (vectorized, unrolled); others the loop.
+    if (m_r == 5 && m_c == 5) {
+      ScatterBlockProduct<5, 5>(a, y, y_stride, diagonal, col_start, values);
+    } else if (m_r == 3 && m_c == 3) {
+      ScatterBlockProduct<3, 3>(a, y, y_stride, diagonal, col_start, values);
+    } else if (m_r == 5 && m_c == 3) {
+      ScatterBlockProduct<5, 3>(a, y, y_stride, diagonal, col_start, values);
+    } else if (m_r == 3 && m_c == 5) {
+      ScatterBlockProduct<3, 5>(a, y, y_stride, diagonal, col_start, values);
+    } else if (m_r == 6 && m_c == 6) {
+      ScatterBlockProduct<6, 6>(a, y, y_stride, diagonal, col_start, values);
+    } else {
+      ScatterBlockProductAnySize(a, y, y_stride, diagonal, col_start, values, m_r, m_c);
     }
   }
   FactorStatus status;

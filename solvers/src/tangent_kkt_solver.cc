@@ -59,10 +59,14 @@ Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
   Mat6 M6 = body.tangent_inertia();
   const Mat3 D = Q.transpose() * Q;
   const Mat3& K0 = body.K0();
+  // tr(j(e_i) K0 j(e_k)ᵀ D) = Σ ε_iab ε_kdc D_ad K0_bc: with (i1, i2) and (k1, k2) the cyclic
+  // successors of i and k, four products per entry (at D = I, δ_ik tr K0 − K0_ik).
   for (int i = 0; i < 3; ++i) {
-    const Mat3 left = Skew(Vec3::Unit(i)) * K0;
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     for (int k = i; k < 3; ++k) {
-      const double value = (left * Skew(Vec3::Unit(k)).transpose() * D).trace();
+      const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+      const double value = D(i1, k1) * K0(i2, k2) - D(i1, k2) * K0(i2, k1) -
+                           D(i2, k1) * K0(i1, k2) + D(i2, k2) * K0(i1, k1);
       M6(i, k) = value;
       M6(k, i) = value;
     }
