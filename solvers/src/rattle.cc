@@ -40,6 +40,8 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
     velocity_dependent_forces_ = velocity_dependent_forces_ || element->depends_on_velocity();
   }
   if (!velocity_dependent_forces_) end_force_.setZero(model.num_coordinates());
+  predictor_orth_.setZero(kOrthonormalityRows * model.num_bodies());
+  predictor_joint_.setZero(model.num_joint_rows());
 }
 
 void Rattle::Restart() {
@@ -48,6 +50,7 @@ void Rattle::Restart() {
   factorizations_before_run_ = ws_.num_numeric_factorizations();
   started_ = false;
   end_force_valid_ = false;
+  predictor_valid_ = false;
 }
 
 void Rattle::FactorAt(const State& state) {
@@ -161,7 +164,18 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   internal::CalcGamma(model, *state, &ws);
   ws.s_orth *= 0.5 * h;
   ws.s_joint *= 0.5 * h;
+  const bool predict = predictor_valid_ && !moved && predictor_h_ == h;
+  if (predict) {
+    ws.s_orth += predictor_orth_;
+    ws.s_joint += predictor_joint_;
+  }
   ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.u, &ws_.mu);
+  // From here on the predictor buffers accumulate this step's corrections.
+  if (!predict) {
+    predictor_orth_.setZero();
+    predictor_joint_.setZero();
+  }
+  predictor_valid_ = false;
 
   ws.rhs.setZero();
   int iterations = 0;
@@ -211,6 +225,8 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     }
     ws.s_orth = (-1.0 / h) * ws.phi_orth;
     ws.s_joint = (-1.0 / h) * ws.phi_joint;
+    predictor_orth_ += ws.s_orth;
+    predictor_joint_ += ws.s_joint;
     ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.du, &ws_.mu);
     ws.u += ws.du;
     ++iterations;
@@ -245,6 +261,8 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   ws.s_joint.setZero();
   ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &state->xdot, &ws_.mu);
 
+  predictor_valid_ = true;
+  predictor_h_ = h;
   ++stats_.steps;
   stats_.numeric_factorizations = ws.kkt.num_factorizations() - factorizations_before_run_;
   stats_.max_position_residual = std::max(stats_.max_position_residual, residual);

@@ -124,6 +124,13 @@ class ORTHODYN_EXPORT Rattle {
   Eigen::VectorXd end_force_;
   double end_force_t_ = 0.0;
   bool end_force_valid_ = false;
+  // Predictor: the sum of the last step's Newton corrections to the constraint right-hand side
+  // (−Φ_k / h per iteration). It compensates the constraints' curvature over a step, which changes
+  // by O(h) from one step to the next, so starting the next step with it takes about one Newton
+  // iteration off. Valid for the next step from the state this one ended in, at the same h.
+  Eigen::VectorXd predictor_orth_, predictor_joint_;
+  double predictor_h_ = 0.0;
+  bool predictor_valid_ = false;
 };
 
 }  // namespace orthodyn
