@@ -1,6 +1,7 @@
 # solvers/: the KKT system, CHOLMOD and RATTLE; sees core, joints and itself. CHOLMOD stays
 # private: no public header includes cholmod.h.
 orthodyn_add_room(solvers DEPENDS joints SOURCES
+  src/batch.cc
   src/check_sizes.cc
   src/cholmod_solver.cc
   src/forward_dynamics.cc
@@ -13,4 +14,6 @@ orthodyn_add_room(solvers DEPENDS joints SOURCES
   src/tangent_kkt_schur.cc
   src/tangent_kkt_solver.cc
   src/workspace.cc)
-target_link_libraries(orthodyn_solvers PRIVATE SuiteSparse::CHOLMOD)
+# std::thread for the batch runs (src/batch.cc).
+find_package(Threads REQUIRED)
+target_link_libraries(orthodyn_solvers PRIVATE SuiteSparse::CHOLMOD Threads::Threads)

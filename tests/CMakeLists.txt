@@ -28,7 +28,8 @@ orthodyn_add_test(core_test SOURCES
 orthodyn_add_test(solvers_test SOURCES
   solvers/tangent_kkt_solver_test.cc
   solvers/forward_dynamics_test.cc
-  solvers/rattle_test.cc)
+  solvers/rattle_test.cc
+  solvers/batch_test.cc)
 orthodyn_add_test(integration_test SOURCES
   integration/symmetric_top_test.cc
   integration/free_body_test.cc)
