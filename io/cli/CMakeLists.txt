@@ -13,6 +13,7 @@ add_library(orthodyn-cli-objects STATIC
   number_list.cc
   progress_bar.cc
   robot_setup.cc
+  simulate_batch.cc
   trajectory_csv.cc)
 target_include_directories(orthodyn-cli-objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(orthodyn-cli-objects PUBLIC orthodyn::orthodyn CLI11::CLI11)

@@ -9,12 +9,14 @@
 #include <iostream>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "exit_status.h"
 #include "number_list.h"
 #include "orthodyn/core/error.h"
 #include "progress_bar.h"
+#include "simulate_batch.h"
 #include "trajectory_csv.h"
 
 namespace orthodyn::cli {
@@ -146,6 +148,16 @@ CLI::App* AddSimulateCommand(CLI::App* app, SimulateArguments* args) {
   command->add_option("--out", args->out,
                       "write the trajectory as CSV: t,q.<joint>...,v.<joint>... (and base.* "
                       "columns with a floating base), one row per step plus t = 0, %.17g");
+  args->batch_option = command->add_option(
+      "--batch", args->batch,
+      fmt::format("N simulations, run i from q0 perturbed by a fixed pseudo-random amount in "
+                  "±{:g} per coordinate seeded by i (run 0 as given), and a batch summary; "
+                  "default 1, the plain run. Not with --out",
+                  kBatchPerturbation));
+  args->threads_option = command->add_option(
+      "--threads", args->threads,
+      "threads for --batch, one robot each (default: the hardware's concurrency; never more "
+      "than N); the results do not depend on it");
   return command;
 }
 
@@ -153,6 +165,18 @@ int RunSimulate(const SimulateArguments& args) {
   // everything that can be wrong with the input is found before --out is opened
   CheckIntegrator(args);
   const StepPlan plan = PlanSteps(args.duration, args.dt);
+  const int runs = args.batch_option && args.batch_option->count() > 0
+                       ? ParseCount(args.batch, "--batch", "runs")
+                       : 1;
+  const int threads = args.threads_option && args.threads_option->count() > 0
+                          ? ParseCount(args.threads, "--threads", "threads")
+                          : 0;  // the hardware's concurrency
+  if (runs > 1 && !args.out.empty()) {
+    throw BadInput(fmt::format(
+        "--out: not with --batch {} (one trajectory for many runs); write run 0's trajectory "
+        "with --batch 1, the plain run",
+        runs));
+  }
   const BaseState base = ParseBaseState(args.robot);
   Robot robot = LoadRobot(args.robot);
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(robot.num_positions());
@@ -166,6 +190,9 @@ int RunSimulate(const SimulateArguments& args) {
                            "joint velocities in URDF order, mimic followers excluded");
   }
   SetInitialState(args.robot, q0, v0, base, &robot);
+  if (runs > 1) {
+    return RunSimulateBatch(args, plan, base, std::move(robot), q0, v0, runs, threads);
+  }
 
   std::unique_ptr<TrajectoryCsv> csv;
   if (!args.out.empty()) {

@@ -9,7 +9,8 @@
 namespace orthodyn::cli {
 
 /// `orthodyn simulate FILE [--duration S] [--dt H] [--integrator NAME] [--floating-base]
-/// [--q0 ...] [--v0 ...] [--base-pose ...] [--base-twist ...] [--out traj.csv]`
+/// [--q0 ...] [--v0 ...] [--base-pose ...] [--base-twist ...] [--out traj.csv] [--batch N
+/// [--threads T]]`
 struct SimulateArguments {
   RobotArguments robot;
   double duration = 1.0;
@@ -19,6 +20,11 @@ struct SimulateArguments {
   CLI::Option* q0_option = nullptr;
   CLI::Option* v0_option = nullptr;
   std::string out;  ///< empty: no CSV
+  /// --batch N and --threads T as written: parsed by RunSimulate (ParseCount), so that a bad value
+  /// is BadInput naming the flag, like every other bad value.
+  std::string batch, threads;
+  CLI::Option* batch_option = nullptr;
+  CLI::Option* threads_option = nullptr;
 };
 
 /// How a run of `duration` is cut into steps of `dt`: `steps` steps, all of length dt except the

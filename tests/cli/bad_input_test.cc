@@ -169,6 +169,22 @@ TEST_F(CliBadArguments, SimulateOptions) {
   ExpectBadInput(ur5, {"--bogus"}, {"--bogus"});   // and its unknown-option error
 }
 
+TEST_F(CliBadArguments, BatchAndThreadsAreWholeNumbersOfAtLeastOne) {
+  for (const char* flag : {"--batch", "--threads"}) {
+    for (const char* value : {"0", "-3", "2.5", "abc"}) {
+      ExpectBadInput(ur5, {std::string(flag) + ": ", std::string("'") + value + "'"},
+                     {flag, value});
+    }
+  }
+  ExpectBadInput(ur5, {"--batch: must be at least 1"}, {"--batch", "0"});
+  ExpectBadInput(ur5, {"--threads: too large"}, {"--threads", "99999999999"});
+}
+
+// --out writes one trajectory; a batch has many, and writing only one of them would be a guess
+TEST_F(CliBadArguments, OutIsNotForABatch) {
+  ExpectBadInput(ur5, {"--out: not with --batch 2", "--batch 1"}, {"--batch", "2"});
+}
+
 TEST_F(CliBadArguments, UnwritableOut) {
   const Result r =
       RunCli({"simulate", ur5, "--duration", "0.01", "--out", "/nonexistent/dir/t.csv"});
