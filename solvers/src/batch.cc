@@ -98,7 +98,8 @@ std::vector<std::exception_ptr> ForEachRun(
 
   // Each run writes only its own entry of `errors`, and join() orders those writes before the
   // reads below; the counter is the only thing the workers share while they run.
-  std::atomic<int> next_run{0};
+  // 64 bits: every worker increments once past the last run, which must not wrap at INT_MAX
+  std::atomic<std::int64_t> next_run{0};
   std::vector<std::exception_ptr> setup_errors(static_cast<size_t>(threads));
   auto work = [&](int worker) {
     BatchRunFunction run;
@@ -109,8 +110,9 @@ std::vector<std::exception_ptr> ForEachRun(
       return;
     }
     for (;;) {
-      const int i = next_run.fetch_add(1, std::memory_order_relaxed);
-      if (i >= num_runs) return;
+      const std::int64_t next = next_run.fetch_add(1, std::memory_order_relaxed);
+      if (next >= num_runs) return;
+      const int i = static_cast<int>(next);
       try {
         run(i);
       } catch (...) {
@@ -132,7 +134,7 @@ std::vector<std::exception_ptr> ForEachRun(
   for (std::thread& t : pool) t.join();
 
   // Runs no worker took: every worker that started failed to set up.
-  const int taken = std::min(next_run.load(), num_runs);
+  const int taken = static_cast<int>(std::min<std::int64_t>(next_run.load(), num_runs));
   if (taken < num_runs) {
     std::exception_ptr cause;
     for (const std::exception_ptr& e : setup_errors) {

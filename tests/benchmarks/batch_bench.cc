@@ -21,8 +21,8 @@ namespace {
 constexpr int kBatchRuns = 8;
 constexpr double kBatchDuration = 0.2, kBatchStep = 1e-3;
 
-// Real seconds per batch on one thread, once Batch/Rattle/1 has run.
-double serial_batch_seconds = 0.0;
+// Real seconds per batch on one thread, once Batch/Rattle/1 has run: the mean and the fastest.
+double serial_batch_seconds = 0.0, serial_batch_best = 0.0;
 
 // Run i starts from q = 0.3 (1, −1, 1, …) + 0.01 i at rest, so the runs differ.
 std::vector<State> BatchInitialStates(Robot* robot) {
@@ -57,19 +57,30 @@ void BM_BatchRattle(benchmark::State& bench) {
   options.duration = kBatchDuration;
   options.h = kBatchStep;
   options.num_threads = static_cast<int>(bench.range(0));
-  double total = 0.0, cpu = 0.0;
-  for (auto _ : bench) total += TimeBatch(robot.model(), states, options, &cpu);
+  double total = 0.0, cpu = 0.0, best = HUGE_VAL;
+  for (auto _ : bench) {
+    const double seconds = TimeBatch(robot.model(), states, options, &cpu);
+    total += seconds;
+    best = std::min(best, seconds);
+  }
   const double per_batch = total / static_cast<double>(bench.iterations());
-  if (options.num_threads == 1) serial_batch_seconds = per_batch;
+  if (options.num_threads == 1) {
+    serial_batch_seconds = per_batch;
+    serial_batch_best = best;
+  }
   if (serial_batch_seconds == 0.0) {
     // run alone (a filter left out Batch/Rattle/1): measure the serial batch here, untimed
     BatchOptions serial = options;
     serial.num_threads = 1;
-    double best = HUGE_VAL;
-    for (int k = 0; k < 5; ++k) best = std::min(best, TimeBatch(robot.model(), states, serial));
-    serial_batch_seconds = best;
+    double fastest = HUGE_VAL;
+    for (int k = 0; k < 5; ++k) {
+      fastest = std::min(fastest, TimeBatch(robot.model(), states, serial));
+    }
+    serial_batch_seconds = serial_batch_best = fastest;
   }
   bench.counters["speedup"] = serial_batch_seconds / per_batch;
+  // The fastest batches: on a machine shared with other work, the ones it disturbed least.
+  bench.counters["speedup_best"] = serial_batch_best / best;
   // CPU seconds per real second: about `threads` when every thread had a core of its own; less
   // means the threads waited (another process on the cores, a lock)
   bench.counters["cpu_per_real"] = cpu / total;
