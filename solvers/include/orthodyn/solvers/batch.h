@@ -83,8 +83,11 @@ struct ORTHODYN_EXPORT BatchResult {
 /// alone with a new Rattle(model, options.rattle, options.workspace).
 ///
 /// initial_state is called from the worker threads, concurrently; it must not touch shared mutable
-/// data. A run that throws (NumericalError from a step, StateError from a bad initial state, or
-/// initial_state itself) is recorded in its BatchRun, and the other runs go on.
+/// data. CHOLMOD's supernodal factors call BLAS: with a multithreaded BLAS (OpenBLAS rather than
+/// Debian's reference BLAS) set it to one thread (OPENBLAS_NUM_THREADS=1), or each run starts
+/// threads of its own on cores the batch already uses. A run that throws (NumericalError from a
+/// step, StateError from a bad initial state, or initial_state itself) is recorded in its BatchRun,
+/// and the other runs go on.
 ///
 /// @code
 ///   BatchOptions options;
