@@ -31,6 +31,7 @@ orthodyn_add_test(solvers_test SOURCES
   solvers/rattle_test.cc
   solvers/schur_factorization_test.cc
   solvers/leave_out_test.cc
+  solvers/cholmod_solver_test.cc
   solvers/batch_test.cc)
 orthodyn_add_test(integration_test SOURCES
   integration/symmetric_top_test.cc

@@ -13,13 +13,16 @@ namespace orthodyn {
 struct CholmodSolver::Impl {
   using Factorization = CholmodSolver::Factorization;
   cholmod_common common;
+  // The matrix CHOLMOD factors: the caller's, already permuted by the fill-reducing ordering and
+  // stored as its upper triangle, so that with the natural ordering cholmod_factorize uses it as
+  // it is. Given in the caller's order (lower), CHOLMOD would allocate and fill a permuted
+  // transpose on every call.
   cholmod_sparse* A = nullptr;
   cholmod_factor* L = nullptr;
-  cholmod_dense* B = nullptr;
-  // cholmod_solve2 keeps these between calls, so that repeated solves allocate nothing.
-  cholmod_dense* X = nullptr;
-  cholmod_dense* Y = nullptr;
-  cholmod_dense* E = nullptr;
+  std::vector<double> values;    // the caller's lower triangle, in the caller's order
+  std::vector<int> to_permuted;  // value k of the caller's → entry of A->x
+  std::vector<int> permutation;  // position k → the caller's row
+  std::vector<double> work;      // n, for the solves
 
   explicit Impl(Factorization factorization) {
     cholmod_start(&common);
@@ -31,10 +34,6 @@ struct CholmodSolver::Impl {
     }
   }
   ~Impl() {
-    cholmod_free_dense(&X, &common);
-    cholmod_free_dense(&Y, &common);
-    cholmod_free_dense(&E, &common);
-    cholmod_free_dense(&B, &common);
     cholmod_free_factor(&L, &common);
     cholmod_free_sparse(&A, &common);
     cholmod_finish(&common);
@@ -76,36 +75,83 @@ void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr,
   cholmod_common* c = &impl_->common;
   cholmod_free_factor(&impl_->L, c);
   cholmod_free_sparse(&impl_->A, c);
-  cholmod_free_dense(&impl_->B, c);
   const size_t nnz = row_index.size();
-  impl_->A = cholmod_allocate_sparse(static_cast<size_t>(n), static_cast<size_t>(n), nnz,
-                                     /*sorted=*/1, /*packed=*/1, /*stype=*/-1, CHOLMOD_REAL, c);
-  if (impl_->A == nullptr) {
-    throw std::runtime_error(fmt::format("CholmodSolver::Analyze(): {}", StatusText(c->status)));
-  }
-  std::copy(col_ptr.begin(), col_ptr.end(), static_cast<int*>(impl_->A->p));
-  std::copy(row_index.begin(), row_index.end(), static_cast<int*>(impl_->A->i));
-  std::fill_n(static_cast<double*>(impl_->A->x), nnz, 0.0);
-  impl_->L = cholmod_analyze(impl_->A, c);
-  if (impl_->L == nullptr || c->status < CHOLMOD_OK) {
-    throw std::runtime_error(fmt::format("CholmodSolver::Analyze(): symbolic analysis failed: {}",
-                                         StatusText(c->status)));
-  }
-  impl_->B = cholmod_zeros(static_cast<size_t>(n), 1, CHOLMOD_REAL, c);
-  if (impl_->B == nullptr || c->status < CHOLMOD_OK) {
+  const auto un = static_cast<size_t>(n);
+  auto fail = [c](const char* what) {
     throw std::runtime_error(
-        fmt::format("CholmodSolver::Analyze(): cannot allocate the right-hand side: {}",
-                    StatusText(c->status)));
+        fmt::format("CholmodSolver::Analyze(): {}: {}", what, StatusText(c->status)));
+  };
+
+  // 1. CHOLMOD's fill-reducing ordering (AMD or its choice, postordered) of the caller's pattern.
+  cholmod_sparse* lower = cholmod_allocate_sparse(un, un, nnz, /*sorted=*/1, /*packed=*/1,
+                                                  /*stype=*/-1, CHOLMOD_PATTERN, c);
+  if (lower == nullptr) fail("cannot allocate the pattern");
+  std::copy(col_ptr.begin(), col_ptr.end(), static_cast<int*>(lower->p));
+  std::copy(row_index.begin(), row_index.end(), static_cast<int*>(lower->i));
+  cholmod_factor* ordering = cholmod_analyze(lower, c);
+  cholmod_free_sparse(&lower, c);
+  if (ordering == nullptr || c->status < CHOLMOD_OK) fail("symbolic analysis failed");
+  impl_->permutation.assign(static_cast<const int*>(ordering->Perm),
+                            static_cast<const int*>(ordering->Perm) + n);
+  cholmod_free_factor(&ordering, c);
+  std::vector<int> inverse(un);
+  for (int k = 0; k < n; ++k)
+    inverse[static_cast<size_t>(impl_->permutation[static_cast<size_t>(k)])] = k;
+
+  // 2. The permuted upper triangle: entry (r, c) of the caller's lower triangle goes to
+  //    (min, max) of (inverse[r], inverse[c]), column max, rows sorted.
+  std::vector<std::vector<std::pair<int, int>>> columns(un);  // (row, caller's value index)
+  for (int col = 0; col < n; ++col) {
+    for (int k = col_ptr[static_cast<size_t>(col)]; k < col_ptr[static_cast<size_t>(col) + 1];
+         ++k) {
+      const int pr = inverse[static_cast<size_t>(row_index[static_cast<size_t>(k)])];
+      const int pc = inverse[static_cast<size_t>(col)];
+      columns[static_cast<size_t>(std::max(pr, pc))].emplace_back(std::min(pr, pc), k);
+    }
   }
+  impl_->A = cholmod_allocate_sparse(un, un, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1,
+                                     CHOLMOD_REAL, c);
+  if (impl_->A == nullptr) fail("cannot allocate the matrix");
+  int* Ap = static_cast<int*>(impl_->A->p);
+  int* Ai = static_cast<int*>(impl_->A->i);
+  impl_->to_permuted.assign(nnz, 0);
+  int next = 0;
+  for (int col = 0; col < n; ++col) {
+    Ap[col] = next;
+    std::vector<std::pair<int, int>>& entries = columns[static_cast<size_t>(col)];
+    std::sort(entries.begin(), entries.end());
+    for (const auto& [row, k] : entries) {
+      Ai[next] = row;
+      impl_->to_permuted[static_cast<size_t>(k)] = next++;
+    }
+  }
+  Ap[n] = next;
+  std::fill_n(static_cast<double*>(impl_->A->x), nnz, 0.0);
+  impl_->values.assign(nnz, 0.0);
+  impl_->work.assign(un, 0.0);
+
+  // 3. The symbolic factor of the permuted matrix in its own order.
+  const int nmethods = c->nmethods, ordering0 = c->method[0].ordering, postorder = c->postorder;
+  c->nmethods = 1;
+  c->method[0].ordering = CHOLMOD_NATURAL;
+  c->postorder = 0;
+  impl_->L = cholmod_analyze(impl_->A, c);
+  c->nmethods = nmethods;
+  c->method[0].ordering = ordering0;
+  c->postorder = postorder;
+  if (impl_->L == nullptr || c->status < CHOLMOD_OK) fail("symbolic analysis failed");
   ++num_analyses_;
 }
 
-double* CholmodSolver::values() { return static_cast<double*>(impl_->A->x); }
-const double* CholmodSolver::values() const { return static_cast<const double*>(impl_->A->x); }
+double* CholmodSolver::values() { return impl_->values.data(); }
+const double* CholmodSolver::values() const { return impl_->values.data(); }
 
 FactorStatus CholmodSolver::Factorize() {
   cholmod_common* c = &impl_->common;
   ORTHODYN_DEMAND(impl_->L != nullptr);
+  double* Ax = static_cast<double*>(impl_->A->x);
+  const std::vector<int>& to = impl_->to_permuted;
+  for (size_t k = 0; k < to.size(); ++k) Ax[to[k]] = impl_->values[k];
   cholmod_factorize(impl_->A, impl_->L, c);
   ++num_factorizations_;
   FactorStatus status;
@@ -116,29 +162,82 @@ FactorStatus CholmodSolver::Factorize() {
   if (c->status != CHOLMOD_OK || minor < impl_->L->n) {
     status.ok = false;
     status.singular = c->status >= CHOLMOD_OK;
-    if (minor < impl_->L->n) {
-      const int* perm = static_cast<const int*>(impl_->L->Perm);
-      status.failed_row = perm != nullptr ? perm[minor] : static_cast<int>(minor);
-    }
+    if (minor < impl_->L->n) status.failed_row = impl_->permutation[minor];
     status.message = StatusText(c->status == CHOLMOD_OK ? CHOLMOD_NOT_POSDEF : c->status);
   }
   return status;
 }
 
+// The triangular solves with CHOLMOD's factor, written here: cholmod_solve2 reallocates its
+// dense workspaces on every call (their shapes change between calls), and the stepping loop must
+// not allocate. L is simplicial (LLᵀ or unit-diagonal LDLᵀ, columns possibly with slack) or
+// supernodal (dense column blocks).
 FactorStatus CholmodSolver::Solve(const double* b, double* x) {
-  cholmod_common* c = &impl_->common;
-  ORTHODYN_DEMAND(impl_->L != nullptr);
-  const size_t n = impl_->L->n;
-  std::memcpy(impl_->B->x, b, n * sizeof(double));
-  const int ok = cholmod_solve2(CHOLMOD_A, impl_->L, impl_->B, nullptr, &impl_->X, nullptr,
-                                &impl_->Y, &impl_->E, c);
+  const cholmod_factor* L = impl_->L;
+  ORTHODYN_DEMAND(L != nullptr);
   FactorStatus status;
-  if (!ok || impl_->X == nullptr || c->status < CHOLMOD_OK) {
+  if (L->minor < L->n) {
     status.ok = false;
-    status.message = StatusText(c->status);
+    status.message = "the factorization failed";
     return status;
   }
-  std::memcpy(x, impl_->X->x, n * sizeof(double));
+  const int n = static_cast<int>(L->n);
+  double* y = impl_->work.data();
+  const int* perm = impl_->permutation.data();
+  for (int k = 0; k < n; ++k) y[k] = b[perm[k]];
+  const double* Lx = static_cast<const double*>(L->x);
+  if (!L->is_super) {
+    const int* Lp = static_cast<const int*>(L->p);
+    const int* Li = static_cast<const int*>(L->i);
+    const int* Lnz = static_cast<const int*>(L->nz);
+    const bool ll = L->is_ll;
+    for (int j = 0; j < n; ++j) {  // L y = b (the first entry of a column is its diagonal)
+      const int begin = Lp[j], end = Lp[j] + Lnz[j];
+      if (ll) y[j] /= Lx[begin];
+      const double yj = y[j];
+      for (int q = begin + 1; q < end; ++q) y[Li[q]] -= Lx[q] * yj;
+    }
+    if (!ll) {
+      for (int j = 0; j < n; ++j) y[j] /= Lx[Lp[j]];  // D
+    }
+    for (int j = n - 1; j >= 0; --j) {  // Lᵀ x = y
+      const int begin = Lp[j], end = Lp[j] + Lnz[j];
+      double yj = y[j];
+      for (int q = begin + 1; q < end; ++q) yj -= Lx[q] * y[Li[q]];
+      y[j] = ll ? yj / Lx[begin] : yj;
+    }
+  } else {
+    const int* super = static_cast<const int*>(L->super);
+    const int* pi = static_cast<const int*>(L->pi);
+    const int* px = static_cast<const int*>(L->px);
+    const int* Ls = static_cast<const int*>(L->s);
+    const auto nsuper = static_cast<int>(L->nsuper);
+    for (int s = 0; s < nsuper; ++s) {
+      const int k1 = super[s], ncols = super[s + 1] - k1;
+      const int* rows = Ls + pi[s];
+      const int nrows = pi[s + 1] - pi[s];
+      const double* block = Lx + px[s];  // column-major, nrows × ncols
+      for (int j = 0; j < ncols; ++j) {
+        const double* column = block + static_cast<ptrdiff_t>(j) * nrows;
+        const double yj = y[k1 + j] / column[j];
+        y[k1 + j] = yj;
+        for (int i = j + 1; i < nrows; ++i) y[rows[i]] -= column[i] * yj;
+      }
+    }
+    for (int s = nsuper - 1; s >= 0; --s) {
+      const int k1 = super[s], ncols = super[s + 1] - k1;
+      const int* rows = Ls + pi[s];
+      const int nrows = pi[s + 1] - pi[s];
+      const double* block = Lx + px[s];
+      for (int j = ncols - 1; j >= 0; --j) {
+        const double* column = block + static_cast<ptrdiff_t>(j) * nrows;
+        double yj = y[k1 + j];
+        for (int i = j + 1; i < nrows; ++i) yj -= column[i] * y[rows[i]];
+        y[k1 + j] = yj / column[j];
+      }
+    }
+  }
+  for (int k = 0; k < n; ++k) x[perm[k]] = y[k];
   return status;
 }
 
@@ -154,9 +253,9 @@ double CholmodSolver::rcond() {
 void CholmodSolver::PivotsByRow(double* d) const {
   const cholmod_factor* L = impl_->L;
   ORTHODYN_DEMAND(L != nullptr);
-  const int* perm = static_cast<const int*>(L->Perm);
+  const std::vector<int>& perm = impl_->permutation;
   const double* x = static_cast<const double*>(L->x);
-  auto row_of = [&](size_t k) { return perm != nullptr ? perm[k] : static_cast<int>(k); };
+  auto row_of = [&](size_t k) { return perm[k]; };
   if (!L->is_super) {
     // In a simplicial factor the first entry of each column is the diagonal: D's, or L's.
     const int* col = static_cast<const int*>(L->p);
@@ -181,14 +280,7 @@ void CholmodSolver::PivotsByRow(double* d) const {
   }
 }
 
-std::vector<int> CholmodSolver::permutation() const {
-  ORTHODYN_DEMAND(impl_->L != nullptr);
-  const auto n = static_cast<int>(impl_->L->n);
-  const int* perm = static_cast<const int*>(impl_->L->Perm);
-  std::vector<int> out(static_cast<size_t>(n));
-  for (int k = 0; k < n; ++k) out[static_cast<size_t>(k)] = perm != nullptr ? perm[k] : k;
-  return out;
-}
+std::vector<int> CholmodSolver::permutation() const { return impl_->permutation; }
 
 int CholmodSolver::size() const { return impl_->L == nullptr ? 0 : static_cast<int>(impl_->L->n); }
 

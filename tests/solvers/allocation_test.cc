@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 
@@ -29,6 +30,65 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+// Eigen's heap matrices and CHOLMOD allocate with malloc, not operator new: on glibc the test
+// also replaces malloc, calloc and realloc for the whole process (libraries included), forwarding
+// to glibc's own. The sanitizers replace malloc themselves, so there only operator new is counted.
+#if defined(__SANITIZE_ADDRESS__)
+#define ORTHODYN_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ORTHODYN_COUNT_MALLOC 0
+#endif
+#endif
+#if !defined(ORTHODYN_COUNT_MALLOC) && defined(__GLIBC__)
+#define ORTHODYN_COUNT_MALLOC 1
+#endif
+#ifndef ORTHODYN_COUNT_MALLOC
+#define ORTHODYN_COUNT_MALLOC 0
+#endif
+
+#if ORTHODYN_COUNT_MALLOC
+namespace {
+std::atomic<long> mallocs{0};
+}  // namespace
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* malloc(std::size_t size) {
+  ++mallocs;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  ++mallocs;
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) {
+  ++mallocs;
+  return __libc_realloc(p, size);
+}
+}
+#endif
+
+namespace {
+// Heap allocations of any kind so far: operator new, and malloc where it can be counted.
+long HeapAllocations() {
+  static const bool noted = [] {
+    if (!ORTHODYN_COUNT_MALLOC) {
+      std::printf(
+          "note: malloc is not counted in this build (a sanitizer owns it); operator new is\n");
+    }
+    return true;
+  }();
+  (void)noted;
+#if ORTHODYN_COUNT_MALLOC
+  return allocations.load() + mallocs.load();
+#else
+  return allocations.load();
+#endif
+}
+}  // namespace
 
 namespace orthodyn {
 namespace {
@@ -82,10 +142,10 @@ TEST_P(AllocationByFactorization, RattleStepsAndForwardDynamicsAllocateNothing) 
   ASSERT_EQ(rattle.workspace().schur_factorization(), GetParam());
   rattle.Step(&s, 1e-3);  // the first step sizes CHOLMOD's own workspaces
   CalcForwardDynamics(model, s, &ws);
-  const long before = allocations.load();
+  const long before = HeapAllocations();
   for (int n = 0; n < 200; ++n) rattle.Step(&s, 1e-3);
   for (int n = 0; n < 20; ++n) CalcForwardDynamics(model, s, &ws);
-  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_EQ(HeapAllocations() - before, 0);
   EXPECT_GT(rattle.stats().steps, 200);
 }
 
@@ -102,12 +162,12 @@ TEST(Allocation, RobotForwardDynamicsAllocatesNothing) {
   const Eigen::VectorXd tau = Eigen::VectorXd::LinSpaced(6, 2.0, -2.0);
   Eigen::VectorXd qdd;
   robot.ForwardDynamics(q, v, tau, &qdd);
-  const long before = allocations.load();
+  const long before = HeapAllocations();
   for (int n = 0; n < 50; ++n) {
     q(n % 6) += 1e-3;
     robot.ForwardDynamics(q, v, tau, &qdd);
   }
-  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_EQ(HeapAllocations() - before, 0);
   EXPECT_TRUE(qdd.allFinite());
   EXPECT_EQ(qdd.size(), 6);
 }
@@ -120,10 +180,10 @@ TEST(Allocation, RobotStepsAllocateNothing) {
   robot.SetState(q, Eigen::VectorXd::Constant(6, 0.2));
   const Eigen::VectorXd tau = Eigen::VectorXd::LinSpaced(6, 2.0, -2.0);
   robot.Step(1e-3, tau);
-  const long before = allocations.load();
+  const long before = HeapAllocations();
   for (int n = 0; n < 200; ++n) robot.Step(1e-3, tau);
   for (int n = 0; n < 20; ++n) robot.Step(1e-3);
-  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_EQ(HeapAllocations() - before, 0);
   EXPECT_EQ(robot.stats().steps, 221);
 }
 
@@ -144,12 +204,12 @@ TEST(Allocation, RobotQueriesAllocateNothing) {
   };
   robot.Step(1e-3);
   query();
-  const long before = allocations.load();
+  const long before = HeapAllocations();
   for (int n = 0; n < 50; ++n) {
     robot.Step(1e-3);
     query();
   }
-  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_EQ(HeapAllocations() - before, 0);
   EXPECT_GT(M.trace(), 0.0);
   EXPECT_NE(J, J_local);
 }

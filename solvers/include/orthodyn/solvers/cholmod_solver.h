@@ -43,7 +43,7 @@ class ORTHODYN_EXPORT CholmodSolver {
   double* values();
   const double* values() const;
   FactorStatus Factorize();
-  /// x = A⁻¹ b with the current factor. b and x have n entries and may not alias. A failure
+  /// x = A⁻¹ b with the current factor. b and x have n entries and may alias. A failure
   /// (CHOLMOD's status) comes back in the status, never as a silent garbage x.
   [[nodiscard]] FactorStatus Solve(const double* b, double* x);
 

@@ -30,7 +30,7 @@ enum class SchurFactorization {
 
 /// Up to this size kAuto takes SimplicialCholesky even where CHOLMOD would go supernodal.
 /// Measured with orthodyn-bench --benchmark_filter='Chain/ForwardDynamics/(cholmod|simplicial)':
-/// the simplicial factor is 10–25% faster per call from 50 to 500 000 rows on chains; the bound
+/// the simplicial factor is 5–15% faster per call from 50 to 500 000 rows on chains; the bound
 /// keeps scenes with wide fronts (many loops) on CHOLMOD's supernodes, which pay there.
 inline constexpr int kSimplicialMaxRows = 1000;
 
