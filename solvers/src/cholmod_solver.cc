@@ -69,9 +69,45 @@ CholmodSolver::CholmodSolver(Factorization factorization)
     : impl_(std::make_unique<Impl>(factorization)) {}
 CholmodSolver::~CholmodSolver() = default;
 
+CholmodSolver::Ordering CholmodSolver::Order(int n, const std::vector<int>& col_ptr,
+                                             const std::vector<int>& row_index,
+                                             Factorization factorization) {
+  ORTHODYN_DEMAND(static_cast<int>(col_ptr.size()) == n + 1);
+  Impl scratch(factorization);  // a cholmod_common of its own, freed on return
+  cholmod_common* c = &scratch.common;
+  const auto un = static_cast<size_t>(n);
+  auto fail = [c](const char* what) {
+    throw std::runtime_error(
+        fmt::format("CholmodSolver::Order(): {}: {}", what, StatusText(c->status)));
+  };
+  cholmod_sparse* lower = cholmod_allocate_sparse(un, un, row_index.size(), /*sorted=*/1,
+                                                  /*packed=*/1, /*stype=*/-1, CHOLMOD_PATTERN, c);
+  if (lower == nullptr) fail("cannot allocate the pattern");
+  std::copy(col_ptr.begin(), col_ptr.end(), static_cast<int*>(lower->p));
+  std::copy(row_index.begin(), row_index.end(), static_cast<int*>(lower->i));
+  cholmod_factor* analysis = cholmod_analyze(lower, c);
+  cholmod_free_sparse(&lower, c);
+  if (analysis == nullptr || c->status < CHOLMOD_OK) fail("symbolic analysis failed");
+  Ordering ordering;
+  ordering.permutation.assign(static_cast<const int*>(analysis->Perm),
+                              static_cast<const int*>(analysis->Perm) + n);
+  ordering.supernodal = analysis->is_super != 0;
+  cholmod_free_factor(&analysis, c);
+  return ordering;
+}
+
 void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr,
                             const std::vector<int>& row_index) {
+  Analyze(n, col_ptr, row_index,
+          Order(n, col_ptr, row_index,
+                impl_->common.supernodal == CHOLMOD_SIMPLICIAL ? Factorization::kQuasiDefiniteLdlt
+                                                               : Factorization::kCholesky));
+}
+
+void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr,
+                            const std::vector<int>& row_index, const Ordering& ordering) {
   ORTHODYN_DEMAND(static_cast<int>(col_ptr.size()) == n + 1);
+  ORTHODYN_DEMAND(static_cast<int>(ordering.permutation.size()) == n);
   cholmod_common* c = &impl_->common;
   cholmod_free_factor(&impl_->L, c);
   cholmod_free_sparse(&impl_->A, c);
@@ -81,22 +117,11 @@ void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr,
     throw std::runtime_error(
         fmt::format("CholmodSolver::Analyze(): {}: {}", what, StatusText(c->status)));
   };
-
-  // 1. CHOLMOD's fill-reducing ordering (AMD or its choice, postordered) of the caller's pattern.
-  cholmod_sparse* lower = cholmod_allocate_sparse(un, un, nnz, /*sorted=*/1, /*packed=*/1,
-                                                  /*stype=*/-1, CHOLMOD_PATTERN, c);
-  if (lower == nullptr) fail("cannot allocate the pattern");
-  std::copy(col_ptr.begin(), col_ptr.end(), static_cast<int*>(lower->p));
-  std::copy(row_index.begin(), row_index.end(), static_cast<int*>(lower->i));
-  cholmod_factor* ordering = cholmod_analyze(lower, c);
-  cholmod_free_sparse(&lower, c);
-  if (ordering == nullptr || c->status < CHOLMOD_OK) fail("symbolic analysis failed");
-  impl_->permutation.assign(static_cast<const int*>(ordering->Perm),
-                            static_cast<const int*>(ordering->Perm) + n);
-  cholmod_free_factor(&ordering, c);
+  impl_->permutation = ordering.permutation;
   std::vector<int> inverse(un);
-  for (int k = 0; k < n; ++k)
+  for (int k = 0; k < n; ++k) {
     inverse[static_cast<size_t>(impl_->permutation[static_cast<size_t>(k)])] = k;
+  }
 
   // 2. The permuted upper triangle: entry (r, c) of the caller's lower triangle goes to
   //    (min, max) of (inverse[r], inverse[c]), column max, rows sorted.

@@ -90,7 +90,7 @@ std::string TangentKktSolver::ElementOfRow(int row) const {
 // the eigenvector of the smallest eigenvalue (dense, only on this failure path), which names all
 // the rows of a dependent set, not just the one eliminated last.
 void TangentKktSolver::ThrowSingular(const FactorStatus& status, double t) const {
-  const int n = cholmod_.size();
+  const int n = structure_->use_augmented ? cholmod_.size() : SchurSize();
   if (!status.singular) {
     throw NumericalError(
         fmt::format("t = {:.6g}: CHOLMOD could not factor the {} × {} constraint matrix: {}", t, n,

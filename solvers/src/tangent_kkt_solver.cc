@@ -142,16 +142,19 @@ TangentKktSolver::TangentKktSolver(const Model& model,
     cholmod_.Analyze(p.size, p.col_ptr, p.row_index);
   } else if (structure_->num_rows > 0) {
     scale_.setOnes(structure_->num_rows);
-    cholmod_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index);
+    const CholmodSolver::Ordering ordering =
+        CholmodSolver::Order(structure_->num_rows, structure_->col_ptr, structure_->row_index);
     // CHOLMOD's analysis goes supernodal only when its flops per factor entry say dense kernels
-    // pay; when it does not, ours does the same elimination with less bookkeeping.
-    const bool cholmod_simplicial = cholmod_.method() == "simplicial";
+    // pay; when it does not, ours does the same elimination with less bookkeeping. Only the
+    // factorization in use keeps its symbolic factor and matrix.
     use_simplicial_ = factorization == SchurFactorization::kSimplicial ||
                       (factorization == SchurFactorization::kAuto &&
-                       (cholmod_simplicial || structure_->num_rows <= kSimplicialMaxRows));
+                       (!ordering.supernodal || structure_->num_rows <= kSimplicialMaxRows));
     if (use_simplicial_) {
       simplicial_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index,
-                          cholmod_.permutation());
+                          ordering.permutation);
+    } else {
+      cholmod_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index, ordering);
     }
     // Equilibration reads S's diagonal at the first entry of each column (rows sorted, lower).
     for (int c = 0; c < structure_->num_rows; ++c) {
@@ -244,7 +247,7 @@ void TangentKktSolver::CheckSolve(const FactorStatus& status) const {
   throw NumericalError(
       fmt::format(
           "t = {:.6g}: could not solve with the factor of the {} × {} constraint matrix: {}", t_,
-          cholmod_.size(), cholmod_.size(), status.message),
+          SchurSize(), SchurSize(), status.message),
       t_, "the constraint matrix");
 }
 

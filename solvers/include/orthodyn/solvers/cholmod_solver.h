@@ -37,8 +37,21 @@ class ORTHODYN_EXPORT CholmodSolver {
   CholmodSolver(const CholmodSolver&) = delete;
   CholmodSolver& operator=(const CholmodSolver&) = delete;
 
+  /// CHOLMOD's fill-reducing ordering of a pattern, and whether it would factor supernodally.
+  struct Ordering {
+    std::vector<int> permutation;  ///< entry k is the row eliminated k-th
+    bool supernodal = false;
+  };
+  /// The ordering of the n × n lower-triangular pattern (CSC, rows sorted), without keeping a
+  /// factor: for a factorization that is not CHOLMOD's (SimplicialCholesky).
+  static Ordering Order(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index,
+                        Factorization factorization = Factorization::kCholesky);
+
   /// Symbolic analysis of the n × n lower-triangular pattern (CSC, rows sorted).
   void Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index);
+  /// The same with its ordering already computed by Order().
+  void Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index,
+               const Ordering& ordering);
   /// The value array of the analysed pattern, in the order of row_index; fill it, then Factorize().
   double* values();
   const double* values() const;

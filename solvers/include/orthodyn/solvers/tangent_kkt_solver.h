@@ -88,7 +88,7 @@ class ORTHODYN_EXPORT TangentKktSolver {
   const Eigen::MatrixXd& joint_jacobian(int j) const { return G_[static_cast<size_t>(j)]; }
   /// How the reduced system is solved, for reports.
   std::string method() const;
-  int num_analyses() const { return cholmod_.num_analyses(); }
+  int num_analyses() const { return cholmod_.num_analyses() + simplicial_.num_analyses(); }
   int num_factorizations() const {
     return cholmod_.num_factorizations() + simplicial_.num_factorizations();
   }
@@ -136,6 +136,7 @@ class ORTHODYN_EXPORT TangentKktSolver {
   [[noreturn]] void ThrowSingular(const FactorStatus& status, double t) const;
   std::string ElementOfRow(int row) const;
   // tangent_kkt_schur.cc
+  int SchurSize() const { return use_simplicial_ ? simplicial_.size() : cholmod_.size(); }
   double* SchurValues();
   const double* SchurValues() const;
   FactorStatus FillSchur();
