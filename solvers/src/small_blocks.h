@@ -9,8 +9,8 @@
 namespace orthodyn::internal {
 
 /// out −= M(:, first .. first + K) v for a column-major M.
-template <int K>
-inline void SubtractColumnBlockTimes(const Eigen::MatrixXd& M, Eigen::Index first, const double* v,
+template <int K, typename Matrix>
+inline void SubtractColumnBlockTimes(const Matrix& M, Eigen::Index first, const double* v,
                                      double* out) {
   const Eigen::Index m = M.rows();
   const double* block = M.data() + m * first;
@@ -22,9 +22,8 @@ inline void SubtractColumnBlockTimes(const Eigen::MatrixXd& M, Eigen::Index firs
 }
 
 /// out += M(first .. first + K, :) w for a column-major M.
-template <int K>
-inline void AddRowBlockTimes(const Eigen::MatrixXd& M, Eigen::Index first, const double* w,
-                             double* out) {
+template <int K, typename Matrix>
+inline void AddRowBlockTimes(const Matrix& M, Eigen::Index first, const double* w, double* out) {
   const Eigen::Index stride = M.rows();
   const double* block = M.data() + first;
   for (Eigen::Index c = 0; c < M.cols(); ++c) {

@@ -44,7 +44,7 @@ void TangentKktSolver::EquilibrateAugmented() {
     for (int j = 0; j < model.num_joints(); ++j) {
       const Joint& joint = model.joint(JointIndex(j));
       const int off = body_rows + model.joint_row_offset(JointIndex(j));
-      const Eigen::MatrixXd& A = A_[static_cast<size_t>(j)];
+      const auto A = A_[static_cast<size_t>(j)];
       for (int k = 0; k < joint.num_bodies(); ++k) {
         const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
         if (b == kWorld) continue;
@@ -77,7 +77,7 @@ void TangentKktSolver::EquilibrateAugmented() {
     const Joint& joint = model.joint(JointIndex(j));
     const auto f =
         scale_.segment(body_rows + model.joint_row_offset(JointIndex(j)), joint.num_rows());
-    Eigen::MatrixXd& A_hat = A_hat_[static_cast<size_t>(j)];
+    auto A_hat = A_hat_[static_cast<size_t>(j)];
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       auto block = A_hat.middleCols<kTangentDim>(kTangentDim * k);
@@ -113,7 +113,7 @@ void TangentKktSolver::FillAugmented() {
   }
   for (int j = 0; j < model.num_joints(); ++j) {
     const Joint& joint = model.joint(JointIndex(j));
-    const Eigen::MatrixXd& A = A_hat_[static_cast<size_t>(j)];
+    const auto A = A_hat_[static_cast<size_t>(j)];
     for (int k1 = 0; k1 < joint.num_bodies(); ++k1) {
       const BodyIndex b1 = joint.bodies()[static_cast<size_t>(k1)];
       if (b1 == kWorld) continue;
@@ -159,7 +159,7 @@ void TangentKktSolver::MultiplyAugmented(const Eigen::VectorXd& z, Eigen::Vector
   for (int j = 0; j < model.num_joints(); ++j) {
     const Joint& joint = model.joint(JointIndex(j));
     const int off = body_rows + model.joint_row_offset(JointIndex(j));
-    const Eigen::MatrixXd& A = A_hat_[static_cast<size_t>(j)];
+    const auto A = A_hat_[static_cast<size_t>(j)];
     auto Az = mu_rhs_.head(joint.num_rows());
     Az.setZero();
     for (int k = 0; k < joint.num_bodies(); ++k) {

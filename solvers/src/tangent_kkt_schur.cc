@@ -59,8 +59,8 @@ FactorStatus TangentKktSolver::FillSchur() {
   double* values = SchurValues();
   std::fill_n(values, structure_->row_index.size(), 0.0);
   for (const KktStructure::Coupling& c : structure_->couplings) {
-    const Eigen::MatrixXd& A_r = A_[static_cast<size_t>(c.row_joint)];
-    const Eigen::MatrixXd& Y_c = Y_[static_cast<size_t>(c.col_joint)];
+    const auto A_r = A_[static_cast<size_t>(c.row_joint)];
+    const auto Y_c = Y_[static_cast<size_t>(c.col_joint)];
     const double* a = A_r.data() + A_r.rows() * kTangentDim * c.row_slot;  // m_r × 6
     const double* y = Y_c.data() + kTangentDim * c.col_slot;               // 6 × m_c, stride
     const bool diagonal = c.diagonal();

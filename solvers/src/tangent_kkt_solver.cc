@@ -78,18 +78,18 @@ Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
 // out = (block product of each joint's Jacobian blocks with its bodies' entries of v), joint by
 // joint: G v, or |G| |v| for round-off bounds.
 template <typename BlockProduct>
-void MultiplyJointBlocks(const Model& model, const std::vector<Eigen::MatrixXd>& G,
-                         const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out,
-                         BlockProduct product) {
+void MultiplyJointBlocks(const Model& model, const JointBlocks& G, const Eigen::VectorXd& v,
+                         Eigen::Ref<Eigen::VectorXd> out, BlockProduct product) {
   for (int j = 0; j < model.num_joints(); ++j) {
     const Joint& joint = model.joint(JointIndex(j));
     auto out_j = out.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows());
     out_j.setZero();
+    const auto G_j = G[static_cast<size_t>(j)];
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;
       // Eigen nests the blocks by value, so the product may outlive the lambda's arguments.
-      out_j.noalias() += product(G[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k),
+      out_j.noalias() += product(G_j.middleCols<kBodyCoords>(kBodyCoords * k),
                                  v.segment<kBodyCoords>(kBodyCoords * b.value()));
     }
   }
@@ -119,9 +119,9 @@ TangentKktSolver::TangentKktSolver(const Model& model,
     const Joint& joint = model.joint(JointIndex(j));
     const int m = joint.num_rows();
     const int k = joint.num_bodies();
-    G_.emplace_back(Eigen::MatrixXd::Zero(m, kBodyCoords * k));
-    A_.emplace_back(Eigen::MatrixXd::Zero(m, kTangentDim * k));
-    Y_.emplace_back(Eigen::MatrixXd::Zero(kTangentDim * k, m));
+    G_.Add(m, kBodyCoords * k);
+    A_.Add(m, kTangentDim * k);
+    Y_.Add(kTangentDim * k, m);
   }
   sigma_.setZero(structure_->num_rows);
   mu_rhs_.setZero(structure_->num_rows);
@@ -133,7 +133,7 @@ TangentKktSolver::TangentKktSolver(const Model& model,
     z_residual_.setZero(p.size);
     z_correction_.setZero(p.size);
     scale_.setOnes(p.size);
-    for (const Eigen::MatrixXd& A : A_) A_hat_.push_back(A);
+    A_hat_ = A_;
     M6_hat_ = M6_;
     // On the equilibrated matrix (entries ≤ 1, unit rows) the augmentation is w = 1; δ trades the
     // pivot growth of an ordering that eliminates a joint row first (1/δ) against the
@@ -208,7 +208,7 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
 
   for (int j = 0; j < model.num_joints(); ++j) {
     const Joint& joint = model.joint(JointIndex(j));
-    Eigen::MatrixXd& G = G_[static_cast<size_t>(j)];
+    const Eigen::Map<Eigen::MatrixXd> G = G_[static_cast<size_t>(j)];
     joint.CalcJacobian(inputs.input(j), G);
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];

@@ -9,6 +9,7 @@
 #include "orthodyn/core/types.h"
 #include "orthodyn/export.h"
 #include "orthodyn/solvers/cholmod_solver.h"
+#include "orthodyn/solvers/joint_blocks.h"
 #include "orthodyn/solvers/kkt_structure.h"
 #include "orthodyn/solvers/simplicial_cholesky.h"
 
@@ -85,7 +86,9 @@ class ORTHODYN_EXPORT TangentKktSolver {
   void MultiplyAbsJointJacobian(const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out) const;
 
   /// G of joint j (rows × 12 per joint body) at the factored configuration.
-  const Eigen::MatrixXd& joint_jacobian(int j) const { return G_[static_cast<size_t>(j)]; }
+  Eigen::Map<const Eigen::MatrixXd> joint_jacobian(int j) const {
+    return G_[static_cast<size_t>(j)];
+  }
   /// How the reduced system is solved, for reports.
   std::string method() const;
   int num_analyses() const { return cholmod_.num_analyses() + simplicial_.num_analyses(); }
@@ -111,9 +114,9 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::vector<Mat3> Q_;                   // R̄⁻ᵀ per body
   std::vector<Mat6> M6_;                  // per body: Tᵀ M T at R̄
   std::vector<Eigen::LLT<Mat6>> M6_llt_;  // per body, Schur path only
-  std::vector<Eigen::MatrixXd> G_;        // per joint: m × 12 nb
-  std::vector<Eigen::MatrixXd> A_;        // per joint: m × 6 nb, G T
-  std::vector<Eigen::MatrixXd> Y_;        // per joint: 6 nb × m, M₆⁻¹ Aᵀ per body block
+  JointBlocks G_;                         // per joint: m × 12 nb
+  JointBlocks A_;                         // per joint: m × 6 nb, G T
+  JointBlocks Y_;                         // per joint: 6 nb × m, M₆⁻¹ Aᵀ per body block
   std::vector<Mat34> normal_;             // per body: the normal part [R S | 0]
   std::vector<Vec6> nu_;                  // per body: tangent velocity
   mutable std::vector<Mat34> residual_;   // per body: M u − r − Gᵀμ, for RecoverLambda
@@ -122,10 +125,10 @@ class ORTHODYN_EXPORT TangentKktSolver {
   double t_ = 0.0;                        // time of the factored configuration, for messages
   // augmented path: (6 nb + joint rows)
   Eigen::VectorXd z_, z_rhs_, z_residual_, z_correction_;
-  std::vector<Eigen::MatrixXd> A_hat_;  // per joint: the equilibrated A, F A E
-  std::vector<Mat6> M6_hat_;            // per body: E M₆ E
-  double norm_K0_ = 0.0;                // ‖K₀‖∞ of the equilibrated exact matrix
-  double regularization_ = 0.0;         // δ
+  JointBlocks A_hat_;            // per joint: the equilibrated A, F A E
+  std::vector<Mat6> M6_hat_;     // per body: E M₆ E
+  double norm_K0_ = 0.0;         // ‖K₀‖∞ of the equilibrated exact matrix
+  double regularization_ = 0.0;  // δ
   double last_relative_residual_ = 0.0;
   int last_refinement_steps_ = 0;
 
