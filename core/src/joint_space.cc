@@ -7,12 +7,84 @@
 #include "orthodyn/core/math.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
+#include "orthodyn/core/world.h"
 
 namespace orthodyn {
 using internal::BoundInput;
-using internal::GatherBodies;
 using internal::JointVector;
 using internal::VelocityMap;
+
+namespace {
+
+constexpr int kPairCoords = 2 * kBodyCoords;  // a tree joint's two bodies
+
+// A tree joint's JointInput pointing into a state: BoundInput for exactly the two bodies, whose
+// indices the JointSpace already holds. Built in place (in.x points into it).
+struct PairInput {
+  const double* x[2];
+  const double* xdot[2];
+  JointInput in;
+  PairInput(BodyIndex parent, BodyIndex child, const State& state) {
+    x[0] = parent == kWorld ? kWorldCoordinates : state.x.data() + kBodyCoords * parent.value();
+    xdot[0] = parent == kWorld ? kWorldVelocity : state.xdot.data() + kBodyCoords * parent.value();
+    x[1] = state.x.data() + kBodyCoords * child.value();
+    xdot[1] = state.xdot.data() + kBodyCoords * child.value();
+    in.t = state.t;
+    in.x = x;
+    in.xdot = xdot;
+    in.reference_positions =
+        state.reference_positions.size() != 0 ? state.reference_positions.data() : nullptr;
+  }
+  PairInput(const PairInput&) = delete;
+  PairInput& operator=(const PairInput&) = delete;
+};
+
+// A tree joint's map V is column-major nv × 24 (outer stride nv): the parent's 12 columns, then
+// the child's. A one-velocity joint's (most of them) is one contiguous row, read as fixed-size
+// 12-vectors; the world parent's block is skipped.
+using Vec12 = Eigen::Matrix<double, kBodyCoords, 1>;
+
+Eigen::Map<const Vec12> BodyBlock(const Eigen::VectorXd& all, BodyIndex b) {
+  return Eigen::Map<const Vec12>(all.data() + kBodyCoords * b.value());
+}
+
+// out += V y for a stacked y (12 per body).
+void AddPairMap(const double* V, int nv, BodyIndex parent, BodyIndex child,
+                const Eigen::VectorXd& y, Eigen::Ref<Eigen::VectorXd> out) {
+  if (nv == 1) {
+    double sum = Eigen::Map<const Vec12>(V + kBodyCoords).dot(BodyBlock(y, child));
+    if (parent != kWorld) sum += Eigen::Map<const Vec12>(V).dot(BodyBlock(y, parent));
+    out(0) += sum;
+    return;
+  }
+  const Eigen::Map<const Eigen::MatrixXd> M(V, nv, kPairCoords);
+  out.noalias() += M.rightCols<kBodyCoords>() * BodyBlock(y, child);
+  if (parent != kWorld) out.noalias() += M.leftCols<kBodyCoords>() * BodyBlock(y, parent);
+}
+
+// f += Vᵀ τ on the pair's moving bodies.
+void ScatterPair(const double* V, int nv, BodyIndex parent, BodyIndex child,
+                 const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> f) {
+  auto f_child = f.segment<kBodyCoords>(kBodyCoords * child.value());
+  if (nv == 1) {
+    f_child += tau(0) * Eigen::Map<const Vec12>(V + kBodyCoords);
+    if (parent != kWorld) {
+      f.segment<kBodyCoords>(kBodyCoords * parent.value()) += tau(0) * Eigen::Map<const Vec12>(V);
+    }
+    return;
+  }
+  const Eigen::Map<const Eigen::MatrixXd> M(V, nv, kPairCoords);
+  f_child.noalias() += M.rightCols<kBodyCoords>().transpose() * tau;
+  if (parent != kWorld) {
+    f.segment<kBodyCoords>(kBodyCoords * parent.value()).noalias() +=
+        M.leftCols<kBodyCoords>().transpose() * tau;
+  }
+}
+
+}  // namespace
+
+JointVelocityMaps::JointVelocityMaps(const JointSpace& space)
+    : values_(Eigen::VectorXd::Zero(kPairCoords * space.num_velocities())) {}
 
 JointSpace::JointSpace(const Model& model, JointSpaceOptions options) : model_(&model) {
   const int nb = model.num_bodies();
@@ -73,6 +145,18 @@ JointSpace::JointSpace(const Model& model, JointSpaceOptions options) : model_(&
       placement_order_.push_back(JointIndex(tree_joint_of_body[static_cast<size_t>(*it)]));
     }
   }
+  for (const JointIndex j : placement_order_) {
+    const Joint& joint = model.joint(j);
+    placement_.push_back({&joint, joint.bodies()[0], joint.bodies()[1], position_offset(j),
+                          velocity_offset(j), joint.num_positions(), joint.num_velocities(),
+                          joint.position_slot()});
+  }
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const Joint& joint = model.joint(JointIndex(j));
+    if (joint.num_positions() > 0 && position_offset(JointIndex(j)) < 0) {
+      loop_joints_with_positions_.push_back(JointIndex(j));
+    }
+  }
 }
 
 void JointSpace::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, State* state) const {
@@ -91,50 +175,53 @@ void JointSpace::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, St
   if (state->reference_positions.size() != model.num_joint_positions()) {
     state->reference_positions = Eigen::VectorXd::Zero(model.num_joint_positions());
   }
-  for (const JointIndex j : tree_joints_) {
-    const Joint& joint = model.joint(j);
-    if (joint.num_positions() == 0) continue;
-    state->reference_positions.segment(joint.position_slot(), joint.num_positions()) =
-        q.segment(position_offset(j), joint.num_positions());
-  }
-  for (const JointIndex j : placement_order_) {
-    const Joint& joint = model.joint(j);
-    const JointSpec& spec = joint.spec();
-    const BodyIndex parent = joint.bodies()[0], child = joint.bodies()[1];
-    Mat3 R_P = Mat3::Identity();
-    Vec3 a_P = Vec3::Zero(), w_P = Vec3::Zero(), adot_P = Vec3::Zero();
-    if (parent != kWorld) {
-      R_P = state->R(parent);
-      a_P = state->a(parent);
-      w_P = state->AngularVelocityWorld(parent);
-      adot_P = state->Xdot(parent).col(3);
+  for (const TreeJoint& tj : placement_) {
+    for (int i = 0; i < tj.nq; ++i) {
+      state->reference_positions(tj.position_slot + i) = q(tj.q_offset + i);
     }
-    const auto qj = q.segment(position_offset(j), joint.num_positions());
-    const auto vj = v.segment(velocity_offset(j), joint.num_velocities());
+  }
+  for (const TreeJoint& tj : placement_) {
+    const JointSpec& spec = tj.joint->spec();
+    const auto R_PJ = spec.X_PJ.leftCols<3>();
+    const auto p_PJ = spec.X_PJ.col(3);
+    // Jp in the world and its motion; the world parent is X = [I | 0], Ẋ = 0.
+    Mat3 R_Jp = R_PJ;
+    Vec3 o_Jp = p_PJ, odot_Jp = Vec3::Zero(), w_P = Vec3::Zero();
+    if (tj.parent != kWorld) {
+      const auto X_P = state->X(tj.parent);
+      const auto Xdot_P = state->Xdot(tj.parent);
+      const Mat3 R_P = X_P.leftCols<3>();
+      // ω = vee(skew(Ṙ Rᵀ)) = ½ Σₖ rₖ × ṙₖ, which equals State::AngularVelocityWorld wherever R is
+      // orthonormal.
+      w_P = 0.5 * (R_P.col(0).cross(Xdot_P.col(0)) + R_P.col(1).cross(Xdot_P.col(1)) +
+                   R_P.col(2).cross(Xdot_P.col(2)));
+      R_Jp.noalias() = R_P * R_PJ;
+      const Vec3 arm = R_P * p_PJ;
+      o_Jp = arm + X_P.col(3);
+      odot_Jp = Xdot_P.col(3) + w_P.cross(arm);
+    }
+    const auto qj = q.segment(tj.q_offset, tj.nq);
     Mat34 X_rel;
-    joint.CalcRelativePose(qj, &X_rel);
+    tj.joint->DoCalcRelativePose(qj, &X_rel);
     Vec3 w_rel, pdot_rel;
-    joint.CalcRelativeVelocity(qj, vj, &w_rel, &pdot_rel);
-    // Jp in the world, then Jc = Jp · X_rel, then the child frame from Jc = C · X_CJ.
-    const Mat3 R_Jp = R_P * spec.X_PJ.leftCols<3>();
-    const Vec3 o_Jp = R_P * spec.X_PJ.col(3) + a_P;
-    const Vec3 odot_Jp = adot_P + w_P.cross(R_P * spec.X_PJ.col(3));
+    tj.joint->DoCalcRelativeVelocity(qj, v.segment(tj.v_offset, tj.nv), &w_rel, &pdot_rel);
+    // Jc = Jp · X_rel, then the child frame from Jc = C · X_CJ.
     const Mat3 R_Jc = R_Jp * X_rel.leftCols<3>();
-    const Vec3 o_Jc = o_Jp + R_Jp * X_rel.col(3);
+    const Vec3 p_rel_world = R_Jp * X_rel.col(3);
+    const Vec3 o_Jc = o_Jp + p_rel_world;
     const Vec3 w_C = w_P + R_Jp * w_rel;
-    const Vec3 odot_Jc = odot_Jp + w_P.cross(R_Jp * X_rel.col(3)) + R_Jp * pdot_rel;
-    const Mat3 R_C = R_Jc * spec.X_CJ.leftCols<3>().transpose();
-    const Vec3 a_C = o_Jc - R_C * spec.X_CJ.col(3);
-    const Vec3 adot_C = odot_Jc - w_C.cross(R_C * spec.X_CJ.col(3));
-    state->X(child).leftCols<3>() = R_C;
-    state->X(child).col(3) = a_C;
-    state->Xdot(child).leftCols<3>() = Skew(w_C) * R_C;
-    state->Xdot(child).col(3) = adot_C;
+    const Vec3 odot_Jc = odot_Jp + w_P.cross(p_rel_world) + R_Jp * pdot_rel;
+    auto X_C = state->X(tj.child);
+    auto Xdot_C = state->Xdot(tj.child);
+    X_C.leftCols<3>().noalias() = R_Jc * spec.X_CJ.leftCols<3>().transpose();
+    const Vec3 arm_C = X_C.leftCols<3>() * spec.X_CJ.col(3);
+    X_C.col(3) = o_Jc - arm_C;
+    for (int k = 0; k < 3; ++k) Xdot_C.col(k) = w_C.cross(X_C.col(k));  // Ṙ = j(ω) R
+    Xdot_C.col(3) = odot_Jc - w_C.cross(arm_C);
   }
   // Joints that close loops read their positions from the placed bodies.
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    if (joint.num_positions() == 0 || position_offset(JointIndex(j)) >= 0) continue;
+  for (const JointIndex j : loop_joints_with_positions_) {
+    const Joint& joint = model.joint(j);
     const BoundInput bound(joint, *state);
     JointVector q_loop(joint.num_positions());
     joint.CalcPositions(bound.in, q_loop);
@@ -144,49 +231,84 @@ void JointSpace::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, St
 
 void JointSpace::GetPositions(const State& state, Eigen::VectorXd* q) const {
   q->resize(nq_);
-  for (const JointIndex j : tree_joints_) {
-    const Joint& joint = model_->joint(j);
-    const BoundInput bound(joint, state);
-    joint.CalcPositions(bound.in, q->segment(position_offset(j), joint.num_positions()));
+  for (const TreeJoint& tj : placement_) {
+    const PairInput pair(tj.parent, tj.child, state);
+    tj.joint->CalcPositions(pair.in, q->segment(tj.q_offset, tj.nq));
   }
 }
 
 void JointSpace::GetVelocities(const State& state, Eigen::VectorXd* v) const {
   v->resize(nv_);
-  for (const JointIndex j : tree_joints_) {
-    const Joint& joint = model_->joint(j);
-    const BoundInput bound(joint, state);
-    VelocityMap V(joint.num_velocities(), kBodyCoords * joint.num_bodies());
-    joint.CalcVelocityMap(bound.in, V);
-    v->segment(velocity_offset(j), joint.num_velocities()) = V * GatherBodies(joint, state.xdot);
+  for (const TreeJoint& tj : placement_) {
+    if (tj.nv == 0) continue;
+    const PairInput pair(tj.parent, tj.child, state);
+    VelocityMap V(tj.nv, kPairCoords);
+    tj.joint->DoCalcVelocityMap(pair.in, V);
+    auto v_j = v->segment(tj.v_offset, tj.nv);
+    v_j.setZero();
+    AddPairMap(V.data(), tj.nv, tj.parent, tj.child, state.xdot, v_j);
   }
 }
 
 void JointSpace::GetVelocityDerivatives(const State& state, const Eigen::VectorXd& xddot,
                                         Eigen::VectorXd* vdot) const {
   vdot->resize(nv_);
-  for (const JointIndex j : tree_joints_) {
-    const Joint& joint = model_->joint(j);
-    const BoundInput bound(joint, state);
-    VelocityMap V(joint.num_velocities(), kBodyCoords * joint.num_bodies());
-    joint.CalcVelocityMap(bound.in, V);
-    JointVector bias(joint.num_velocities());
-    joint.CalcVelocityMapBias(bound.in, bias);
-    vdot->segment(velocity_offset(j), joint.num_velocities()) =
-        V * GatherBodies(joint, xddot) + bias;
+  for (const TreeJoint& tj : placement_) {
+    if (tj.nv == 0) continue;
+    const PairInput pair(tj.parent, tj.child, state);
+    VelocityMap V(tj.nv, kPairCoords);
+    tj.joint->DoCalcVelocityMap(pair.in, V);
+    auto vdot_j = vdot->segment(tj.v_offset, tj.nv);
+    tj.joint->DoCalcVelocityMapBias(pair.in, vdot_j);
+    AddPairMap(V.data(), tj.nv, tj.parent, tj.child, xddot, vdot_j);
   }
 }
 
 void JointSpace::AddEffort(const State& state, const Eigen::VectorXd& tau,
                            Eigen::Ref<Eigen::VectorXd> f) const {
   ORTHODYN_DEMAND(tau.size() == nv_);
-  for (const JointIndex j : tree_joints_) {
-    const Joint& joint = model_->joint(j);
-    if (joint.num_velocities() == 0) continue;
-    const BoundInput bound(joint, state);
-    VelocityMap V(joint.num_velocities(), kBodyCoords * joint.num_bodies());
-    joint.CalcVelocityMap(bound.in, V);
-    internal::ScatterEffort(joint, V, tau.segment(velocity_offset(j), joint.num_velocities()), f);
+  for (const TreeJoint& tj : placement_) {
+    if (tj.nv == 0) continue;
+    const PairInput pair(tj.parent, tj.child, state);
+    VelocityMap V(tj.nv, kPairCoords);
+    tj.joint->DoCalcVelocityMap(pair.in, V);
+    ScatterPair(V.data(), tj.nv, tj.parent, tj.child, tau.segment(tj.v_offset, tj.nv), f);
+  }
+}
+
+void JointSpace::CalcVelocityMaps(const State& state, JointVelocityMaps* maps) const {
+  maps->values_.resize(kPairCoords * nv_);  // no-op once sized
+  maps->space_ = this;
+  for (const TreeJoint& tj : placement_) {
+    if (tj.nv == 0) continue;
+    const PairInput pair(tj.parent, tj.child, state);
+    tj.joint->DoCalcVelocityMap(
+        pair.in, Eigen::Map<Eigen::MatrixXd>(maps->values_.data() + kPairCoords * tj.v_offset,
+                                             tj.nv, kPairCoords));
+  }
+}
+
+void JointSpace::GetVelocityDerivatives(const State& state, const JointVelocityMaps& maps,
+                                        const Eigen::VectorXd& xddot, Eigen::VectorXd* vdot) const {
+  ORTHODYN_DEMAND(maps.space_ == this);
+  vdot->resize(nv_);
+  for (const TreeJoint& tj : placement_) {
+    if (tj.nv == 0) continue;
+    const PairInput pair(tj.parent, tj.child, state);
+    auto vdot_j = vdot->segment(tj.v_offset, tj.nv);
+    tj.joint->DoCalcVelocityMapBias(pair.in, vdot_j);
+    AddPairMap(maps.values_.data() + kPairCoords * tj.v_offset, tj.nv, tj.parent, tj.child, xddot,
+               vdot_j);
+  }
+}
+
+void JointSpace::AddEffort(const JointVelocityMaps& maps, const Eigen::VectorXd& tau,
+                           Eigen::Ref<Eigen::VectorXd> f) const {
+  ORTHODYN_DEMAND(maps.space_ == this && tau.size() == nv_);
+  for (const TreeJoint& tj : placement_) {
+    if (tj.nv == 0) continue;
+    ScatterPair(maps.values_.data() + kPairCoords * tj.v_offset, tj.nv, tj.parent, tj.child,
+                tau.segment(tj.v_offset, tj.nv), f);
   }
 }
 

@@ -68,6 +68,7 @@ struct Robot::Impl {
       : urdf(std::move(loaded)),
         base(BaseBody(urdf)),
         space(urdf.model, JointSpaceOptions{true}),
+        maps(space),
         map(urdf, space),
         rattle(urdf.model, WithoutRattleEnergy(rattle_options)),
         dynamics(urdf.model),
@@ -397,11 +398,13 @@ struct Robot::Impl {
     map.ToSpaceEfforts(tau_urdf, tau_joint_space);
   }
 
-  // Forward dynamics at `s` under joint-space efforts, into `dynamics`.
+  // Forward dynamics at `s` under joint-space efforts, into `dynamics`; leaves the velocity maps
+  // at s in `maps`.
   void CalcDynamics(const State& s, const Eigen::VectorXd& efforts) {
     dynamics_current = false;
     extra_force.setZero();
-    space.AddEffort(s, efforts, extra_force);
+    space.CalcVelocityMaps(s, &maps);
+    space.AddEffort(maps, efforts, extra_force);
     CalcForwardDynamics(model(), s, &dynamics, &extra_force);
   }
 
@@ -414,6 +417,7 @@ struct Robot::Impl {
   UrdfModel urdf;
   std::optional<BodyIndex> base;
   JointSpace space;
+  JointVelocityMaps maps;  // at the state of the last CalcDynamics
   UrdfJointMap map;
   Rattle rattle;
   // Forward dynamics on request (q̈, reactions) has its own factor, so that asking for it never
@@ -727,7 +731,7 @@ void Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
   r.Place(q, v, &r.scratch);
   r.MapEfforts(tau, &r.query_tau_space);
   r.CalcDynamics(r.scratch, r.query_tau_space);
-  r.space.GetVelocityDerivatives(r.scratch, r.dynamics.xddot, &r.vdot_space);
+  r.space.GetVelocityDerivatives(r.scratch, r.maps, r.dynamics.xddot, &r.vdot_space);
   if (qdd->size() != r.map.num_velocities()) qdd->resize(r.map.num_velocities());
   r.map.FromSpaceVelocities(r.vdot_space, qdd);
   if (base_acceleration != nullptr) {

@@ -159,6 +159,9 @@ class ORTHODYN_EXPORT Joint {
 
  private:
   friend class ModelBuilder;  // assigns position_slot_
+  // Calls the joint-coordinate Do* hooks directly: it sizes every argument from the joint when it
+  // is built (sizes are fixed per instance), so the public methods' checks would only repeat.
+  friend class JointSpace;
 
   JointSpec spec_;
   int position_slot_ = -1;

@@ -8,6 +8,7 @@
 
 namespace orthodyn {
 
+class Joint;
 class Model;
 struct State;
 
@@ -35,6 +36,29 @@ struct State;
 /// @endcode
 struct JointSpaceOptions {
   bool allow_free_bodies = false;
+};
+
+class JointSpace;
+
+/// The tree joints' velocity maps V_j = ∂v_j/∂ẋ at one configuration x, for a caller that needs
+/// them more than once there: forward dynamics maps the efforts through Vᵀ before the solve and
+/// the accelerations through V after it. JointSpace::CalcVelocityMaps fills it; the AddEffort and
+/// GetVelocityDerivatives overloads that take it read it instead of evaluating the joints again.
+///
+/// Caller-owned scratch (the JointSpace and the Model stay read-only and shareable): one per
+/// thread. It does not watch the state: after x changes, call CalcVelocityMaps again before using
+/// it (the maps depend on x only, not on ẋ or t).
+class ORTHODYN_EXPORT JointVelocityMaps {
+ public:
+  JointVelocityMaps() = default;
+  /// Sized for `space`, so that CalcVelocityMaps allocates nothing.
+  explicit JointVelocityMaps(const JointSpace& space);
+
+ private:
+  friend class JointSpace;
+  const JointSpace* space_ = nullptr;  // the JointSpace that filled it, or null
+  // Tree joint j's nv_j × 24 map, column-major, at 24 · velocity_offset(j).
+  Eigen::VectorXd values_;
 };
 
 class ORTHODYN_EXPORT JointSpace {
@@ -67,12 +91,37 @@ class ORTHODYN_EXPORT JointSpace {
   void AddEffort(const State& state, const Eigen::VectorXd& tau,
                  Eigen::Ref<Eigen::VectorXd> f) const;
 
+  /// @name At a configuration whose velocity maps are already computed
+  /// The same results as the overloads above, with V read from `maps`, which must come from
+  /// CalcVelocityMaps of this JointSpace at the state's current x.
+  ///@{
+  /// Every tree joint's V at state.x into *maps (sized on the first call, or by the
+  /// JointVelocityMaps(space) constructor).
+  void CalcVelocityMaps(const State& state, JointVelocityMaps* maps) const;
+  void GetVelocityDerivatives(const State& state, const JointVelocityMaps& maps,
+                              const Eigen::VectorXd& xddot, Eigen::VectorXd* vdot) const;
+  void AddEffort(const JointVelocityMaps& maps, const Eigen::VectorXd& tau,
+                 Eigen::Ref<Eigen::VectorXd> f) const;
+  ///@}
+
  private:
+  // What the per-call loops read of a tree joint, fixed at construction (Model is immutable), so
+  // that they make no virtual calls for sizes and no index look-ups.
+  struct TreeJoint {
+    const Joint* joint = nullptr;
+    BodyIndex parent, child;
+    int q_offset = 0, v_offset = 0;  // in q and v
+    int nq = 0, nv = 0;
+    int position_slot = -1;  // in State::reference_positions
+  };
+
   const Model* model_;
   int nq_ = 0, nv_ = 0;
   std::vector<JointIndex> tree_joints_, placement_order_;
   std::vector<BodyIndex> free_bodies_;
   std::vector<int> q_offset_, v_offset_;
+  std::vector<TreeJoint> placement_;                    // in placement order
+  std::vector<JointIndex> loop_joints_with_positions_;  // non-tree joints with nq > 0
 };
 
 }  // namespace orthodyn
