@@ -24,7 +24,8 @@ orthodyn_add_test(core_test SOURCES
   core/state_test.cc
   core/invariants_test.cc
   core/model_test.cc
-  core/joint_spec_test.cc)
+  core/joint_spec_test.cc
+  core/joint_space_test.cc)
 orthodyn_add_test(solvers_test SOURCES
   solvers/tangent_kkt_solver_test.cc
   solvers/forward_dynamics_test.cc

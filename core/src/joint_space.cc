@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <stdexcept>
+
 #include "bound_joint_input.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/math.h"
@@ -78,6 +80,15 @@ void ScatterPair(const double* V, int nv, BodyIndex parent, BodyIndex child,
   if (parent != kWorld) {
     f.segment<kBodyCoords>(kBodyCoords * parent.value()).noalias() +=
         M.leftCols<kBodyCoords>().transpose() * tau;
+  }
+}
+
+void CheckMaps(bool ours, const char* method) {
+  if (!ours) {
+    throw std::invalid_argument(
+        fmt::format("JointSpace::{}(): the velocity maps were not computed by this JointSpace; "
+                    "call CalcVelocityMaps(state, &maps) on it first",
+                    method));
   }
 }
 
@@ -290,7 +301,7 @@ void JointSpace::CalcVelocityMaps(const State& state, JointVelocityMaps* maps) c
 
 void JointSpace::GetVelocityDerivatives(const State& state, const JointVelocityMaps& maps,
                                         const Eigen::VectorXd& xddot, Eigen::VectorXd* vdot) const {
-  ORTHODYN_DEMAND(maps.space_ == this);
+  CheckMaps(maps.space_ == this, "GetVelocityDerivatives");
   vdot->resize(nv_);
   for (const TreeJoint& tj : placement_) {
     if (tj.nv == 0) continue;
@@ -304,7 +315,8 @@ void JointSpace::GetVelocityDerivatives(const State& state, const JointVelocityM
 
 void JointSpace::AddEffort(const JointVelocityMaps& maps, const Eigen::VectorXd& tau,
                            Eigen::Ref<Eigen::VectorXd> f) const {
-  ORTHODYN_DEMAND(maps.space_ == this && tau.size() == nv_);
+  CheckMaps(maps.space_ == this, "AddEffort");
+  ORTHODYN_DEMAND(tau.size() == nv_);
   for (const TreeJoint& tj : placement_) {
     if (tj.nv == 0) continue;
     ScatterPair(maps.values_.data() + kPairCoords * tj.v_offset, tj.nv, tj.parent, tj.child,

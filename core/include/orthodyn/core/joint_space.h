@@ -93,7 +93,8 @@ class ORTHODYN_EXPORT JointSpace {
 
   /// @name At a configuration whose velocity maps are already computed
   /// The same results as the overloads above, with V read from `maps`, which must come from
-  /// CalcVelocityMaps of this JointSpace at the state's current x.
+  /// CalcVelocityMaps of this JointSpace at the state's current x (the overloads that read maps
+  /// throw std::invalid_argument for maps this JointSpace did not compute).
   ///@{
   /// Every tree joint's V at state.x into *maps (sized on the first call, or by the
   /// JointVelocityMaps(space) constructor).
