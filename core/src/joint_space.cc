@@ -195,38 +195,37 @@ void JointSpace::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, St
     const JointSpec& spec = tj.joint->spec();
     const auto R_PJ = spec.X_PJ.leftCols<3>();
     const auto p_PJ = spec.X_PJ.col(3);
-    // Jp in the world and its motion; the world parent is X = [I | 0], Ẋ = 0.
+    // Jp in the world and its motion, with arm = o_Jp − a_P; the world parent is X = [I | 0],
+    // Ẋ = 0.
     Mat3 R_Jp = R_PJ;
-    Vec3 o_Jp = p_PJ, odot_Jp = Vec3::Zero(), w_P = Vec3::Zero();
+    Vec3 arm = p_PJ, a_P = Vec3::Zero(), adot_P = Vec3::Zero(), w_P = Vec3::Zero();
     if (tj.parent != kWorld) {
       const auto X_P = state->X(tj.parent);
       const auto Xdot_P = state->Xdot(tj.parent);
-      const Mat3 R_P = X_P.leftCols<3>();
       // ω = vee(skew(Ṙ Rᵀ)) = ½ Σₖ rₖ × ṙₖ, which equals State::AngularVelocityWorld wherever R is
       // orthonormal.
-      w_P = 0.5 * (R_P.col(0).cross(Xdot_P.col(0)) + R_P.col(1).cross(Xdot_P.col(1)) +
-                   R_P.col(2).cross(Xdot_P.col(2)));
-      R_Jp.noalias() = R_P * R_PJ;
-      const Vec3 arm = R_P * p_PJ;
-      o_Jp = arm + X_P.col(3);
-      odot_Jp = Xdot_P.col(3) + w_P.cross(arm);
+      w_P = 0.5 * (X_P.col(0).cross(Xdot_P.col(0)) + X_P.col(1).cross(Xdot_P.col(1)) +
+                   X_P.col(2).cross(Xdot_P.col(2)));
+      R_Jp.noalias() = X_P.leftCols<3>() * R_PJ;
+      arm.noalias() = X_P.leftCols<3>() * p_PJ;
+      a_P = X_P.col(3);
+      adot_P = Xdot_P.col(3);
     }
     const auto qj = q.segment(tj.q_offset, tj.nq);
     Mat34 X_rel;
     tj.joint->DoCalcRelativePose(qj, &X_rel);
     Vec3 w_rel, pdot_rel;
     tj.joint->DoCalcRelativeVelocity(qj, v.segment(tj.v_offset, tj.nv), &w_rel, &pdot_rel);
-    // Jc = Jp · X_rel, then the child frame from Jc = C · X_CJ.
+    // Jc = Jp · X_rel (arm_Jc = o_Jc − a_P), then the child frame from Jc = C · X_CJ.
     const Mat3 R_Jc = R_Jp * X_rel.leftCols<3>();
-    const Vec3 p_rel_world = R_Jp * X_rel.col(3);
-    const Vec3 o_Jc = o_Jp + p_rel_world;
+    const Vec3 arm_Jc = arm + R_Jp * X_rel.col(3);
     const Vec3 w_C = w_P + R_Jp * w_rel;
-    const Vec3 odot_Jc = odot_Jp + w_P.cross(p_rel_world) + R_Jp * pdot_rel;
+    const Vec3 odot_Jc = adot_P + w_P.cross(arm_Jc) + R_Jp * pdot_rel;
     auto X_C = state->X(tj.child);
     auto Xdot_C = state->Xdot(tj.child);
     X_C.leftCols<3>().noalias() = R_Jc * spec.X_CJ.leftCols<3>().transpose();
     const Vec3 arm_C = X_C.leftCols<3>() * spec.X_CJ.col(3);
-    X_C.col(3) = o_Jc - arm_C;
+    X_C.col(3) = a_P + arm_Jc - arm_C;
     for (int k = 0; k < 3; ++k) Xdot_C.col(k) = w_C.cross(X_C.col(k));  // Ṙ = j(ω) R
     Xdot_C.col(3) = odot_Jc - w_C.cross(arm_C);
   }
