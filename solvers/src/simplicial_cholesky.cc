@@ -106,17 +106,20 @@ FactorStatus SimplicialCholesky::Factorize() {
   std::fill(l_values_.begin(), l_values_.end(), 0.0);
   for (size_t k = 0; k < a_values_.size(); ++k)
     l_values_[static_cast<size_t>(a_to_l_[k])] += a_values_[k];
-  const int* Lp = l_col_ptr_.data();
-  const int* Li = l_row_.data();
-  double* Lx = l_values_.data();
-  double* w = work_.data();
+  const int* __restrict Lp = l_col_ptr_.data();
+  const int* __restrict Li = l_row_.data();
+  double* __restrict Lx = l_values_.data();
+  double* __restrict w = work_.data();
+  const int* __restrict row_ptr = row_ptr_.data();
+  const int* __restrict row_col = row_col_.data();
+  const int* __restrict row_place = row_place_.data();
   FactorStatus status;
   for (int j = 0; j < n_; ++j) {
     const int begin = Lp[j], end = Lp[j + 1];
     for (int q = begin; q < end; ++q) w[Li[q]] = Lx[q];
-    for (int r = row_ptr_[static_cast<size_t>(j)]; r < row_ptr_[static_cast<size_t>(j) + 1]; ++r) {
-      const int k = row_col_[static_cast<size_t>(r)];
-      const int p = row_place_[static_cast<size_t>(r)];
+    for (int r = row_ptr[j]; r < row_ptr[j + 1]; ++r) {
+      const int k = row_col[r];
+      const int p = row_place[r];
       const double l_jk = Lx[p];
       // Rows of column k from j down are all in column j's pattern (the symbolic closure).
       for (int q = p; q < Lp[k + 1]; ++q) w[Li[q]] -= Lx[q] * l_jk;
@@ -139,10 +142,10 @@ FactorStatus SimplicialCholesky::Factorize() {
 }
 
 FactorStatus SimplicialCholesky::Solve(const double* b, double* x) {
-  const int* Lp = l_col_ptr_.data();
-  const int* Li = l_row_.data();
-  const double* Lx = l_values_.data();
-  double* y = work_.data();
+  const int* __restrict Lp = l_col_ptr_.data();
+  const int* __restrict Li = l_row_.data();
+  const double* __restrict Lx = l_values_.data();
+  double* __restrict y = work_.data();
   for (int k = 0; k < n_; ++k) y[k] = b[permutation_[static_cast<size_t>(k)]];
   for (int j = 0; j < n_; ++j) {
     const double yj = y[j] / Lx[Lp[j]];
