@@ -40,8 +40,14 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
     velocity_dependent_forces_ = velocity_dependent_forces_ || element->depends_on_velocity();
   }
   if (!velocity_dependent_forces_) end_force_.setZero(model.num_coordinates());
-  predictor_orth_.setZero(kOrthonormalityRows * model.num_bodies());
-  predictor_joint_.setZero(model.num_joint_rows());
+  const Eigen::Index n_orth = kOrthonormalityRows * model.num_bodies();
+  const Eigen::Index n_joint = model.num_joint_rows();
+  for (Eigen::VectorXd* v : {&correction_orth_, &last_correction_orth_, &total_orth_}) {
+    v->setZero(n_orth);
+  }
+  for (Eigen::VectorXd* v : {&correction_joint_, &last_correction_joint_, &total_joint_}) {
+    v->setZero(n_joint);
+  }
 }
 
 void Rattle::Restart() {
@@ -50,7 +56,7 @@ void Rattle::Restart() {
   factorizations_before_run_ = ws_.num_numeric_factorizations();
   started_ = false;
   end_force_valid_ = false;
-  predictor_valid_ = false;
+  history_ = 0;
 }
 
 void Rattle::FactorAt(const State& state) {
@@ -164,18 +170,20 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   internal::CalcGamma(model, *state, &ws);
   ws.s_orth *= 0.5 * h;
   ws.s_joint *= 0.5 * h;
-  const bool predict = predictor_valid_ && !moved && predictor_h_ == h;
-  if (predict) {
-    ws.s_orth += predictor_orth_;
-    ws.s_joint += predictor_joint_;
+  if (moved || predictor_h_ != h) history_ = 0;
+  if (history_ >= 2) {
+    total_orth_ = 2.0 * correction_orth_ - last_correction_orth_;
+    total_joint_ = 2.0 * correction_joint_ - last_correction_joint_;
+  } else if (history_ == 1) {
+    total_orth_ = correction_orth_;
+    total_joint_ = correction_joint_;
+  } else {
+    total_orth_.setZero();
+    total_joint_.setZero();
   }
+  ws.s_orth += total_orth_;
+  ws.s_joint += total_joint_;
   ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.u, &ws_.mu);
-  // From here on the predictor buffers accumulate this step's corrections.
-  if (!predict) {
-    predictor_orth_.setZero();
-    predictor_joint_.setZero();
-  }
-  predictor_valid_ = false;
 
   ws.rhs.setZero();
   int iterations = 0;
@@ -218,6 +226,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
       failure->residual = residual;
       failure->in_floors = in_floors;
       failure->element = ElementOfResidualRow(worst_row);
+      history_ = 0;
       failure->floor = worst_row < ws.phi_orth.size()
                            ? kOrthonormalityFloor
                            : ws.phi_floor(worst_row - ws.phi_orth.size());
@@ -225,8 +234,8 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     }
     ws.s_orth = (-1.0 / h) * ws.phi_orth;
     ws.s_joint = (-1.0 / h) * ws.phi_joint;
-    predictor_orth_ += ws.s_orth;
-    predictor_joint_ += ws.s_joint;
+    total_orth_ += ws.s_orth;
+    total_joint_ += ws.s_joint;
     ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.du, &ws_.mu);
     ws.u += ws.du;
     ++iterations;
@@ -261,7 +270,11 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   ws.s_joint.setZero();
   ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &state->xdot, &ws_.mu);
 
-  predictor_valid_ = true;
+  last_correction_orth_.swap(correction_orth_);
+  last_correction_joint_.swap(correction_joint_);
+  correction_orth_.swap(total_orth_);
+  correction_joint_.swap(total_joint_);
+  history_ = std::min(history_ + 1, 2);
   predictor_h_ = h;
   ++stats_.steps;
   stats_.numeric_factorizations = ws.kkt.num_factorizations() - factorizations_before_run_;

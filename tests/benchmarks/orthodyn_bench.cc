@@ -76,6 +76,7 @@ BENCHMARK(BM_ChainForwardDynamics)
     ->Arg(100)
     ->Arg(1000)
     ->Arg(10000)
+    ->Arg(100000)
     ->Unit(benchmark::kMicrosecond);
 
 // The same with the Schur complement's factorization forced either way: where kAuto's size
@@ -132,6 +133,7 @@ BENCHMARK(BM_ChainRattleStep)
     ->Arg(100)
     ->Arg(1000)
     ->Arg(10000)
+    ->Arg(100000)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -124,13 +124,17 @@ class ORTHODYN_EXPORT Rattle {
   Eigen::VectorXd end_force_;
   double end_force_t_ = 0.0;
   bool end_force_valid_ = false;
-  // Predictor: the sum of the last step's Newton corrections to the constraint right-hand side
-  // (−Φ_k / h per iteration). It compensates the constraints' curvature over a step, which changes
-  // by O(h) from one step to the next, so starting the next step with it takes about one Newton
-  // iteration off. Valid for the next step from the state this one ended in, at the same h.
-  Eigen::VectorXd predictor_orth_, predictor_joint_;
+  // Predictor: c_n, the sum of step n's Newton corrections to the constraint right-hand side
+  // (−Φ_k / h per iteration, plus the prediction it started from), compensates the constraints'
+  // curvature over the step; it is a smooth function of time, so the next step starts from the
+  // linear extrapolation 2 c_n − c_{n−1} (c_n alone after one step) and Newton only removes what
+  // that misses. Valid for steps that continue from the state the last one ended in, at the same
+  // h; `history_` counts such steps (0, 1, 2).
+  Eigen::VectorXd correction_orth_, correction_joint_;            // c_n
+  Eigen::VectorXd last_correction_orth_, last_correction_joint_;  // c_{n−1}
+  Eigen::VectorXd total_orth_, total_joint_;                      // this step's, accumulating
   double predictor_h_ = 0.0;
-  bool predictor_valid_ = false;
+  int history_ = 0;
 };
 
 }  // namespace orthodyn
