@@ -9,6 +9,7 @@ add_library(orthodyn-cli-objects STATIC
   command_dynamics.cc
   command_info.cc
   command_simulate.cc
+  cpu_time.cc
   exit_status.cc
   number_list.cc
   progress_bar.cc

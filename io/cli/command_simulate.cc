@@ -1,7 +1,6 @@
 #include "command_simulate.h"
 
 #include <fmt/format.h>
-#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "cpu_time.h"
 #include "exit_status.h"
 #include "number_list.h"
 #include "orthodyn/core/error.h"
@@ -25,12 +25,6 @@ namespace {
 const std::vector<std::string> kIntegrators = {"rattle"};
 
 constexpr double kMaxSteps = 1e12;
-
-double CpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;
@@ -201,11 +195,11 @@ int RunSimulate(const SimulateArguments& args) {
   }
 
   ProgressBar progress(args.duration);
-  const double cpu0 = CpuSeconds();
+  const double cpu0 = ProcessCpuSeconds();
   const auto wall0 = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     RunTimes t;
-    t.cpu = CpuSeconds() - cpu0;
+    t.cpu = ProcessCpuSeconds() - cpu0;
     t.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return t;
   };

@@ -1,7 +1,6 @@
 #include "simulate_batch.h"
 
 #include <fmt/format.h>
-#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "command_simulate.h"
+#include "cpu_time.h"
 #include "exit_status.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/solvers/batch.h"
@@ -24,12 +24,6 @@ namespace {
 
 // At most this many failed runs are listed one per line; the rest are counted.
 constexpr int kListedFailures = 10;
-
-double CpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 // SplitMix64 (Steele, Lea, Flood 2014): defined bit for bit, unlike std::uniform_real_distribution,
 // whose algorithm each standard library chooses.
@@ -182,7 +176,7 @@ BatchOutcome SimulateBatch(const SimulateArguments& args, const StepPlan& plan,
   batch.runs.resize(static_cast<size_t>(runs));
   batch.threads = BatchThreadCount(runs, threads);
 
-  const double cpu0 = CpuSeconds();
+  const double cpu0 = ProcessCpuSeconds();
   const auto wall0 = std::chrono::steady_clock::now();
   const std::vector<std::exception_ptr> errors =
       ForEachRun(runs, threads, [&](int worker) -> BatchRunFunction {
@@ -212,7 +206,7 @@ BatchOutcome SimulateBatch(const SimulateArguments& args, const StepPlan& plan,
         };
       });
   batch.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  batch.cpu = CpuSeconds() - cpu0;
+  batch.cpu = ProcessCpuSeconds() - cpu0;
   // What escaped a run: no worker could load its robot.
   for (size_t i = 0; i < errors.size(); ++i) {
     if (errors[i]) batch.runs[i].status = StatusOf(errors[i], &batch.runs[i].message);

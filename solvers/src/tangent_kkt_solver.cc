@@ -76,21 +76,26 @@ Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
 }
 
 // out = (block product of each joint's Jacobian blocks with its bodies' entries of v), joint by
-// joint: G v, or |G| |v| for round-off bounds.
-template <typename BlockProduct>
+// joint, as Σ term(G_rc, v_c): G v, or |G| |v| for round-off bounds. Column by column over the
+// contiguous blocks: a joint has a handful of rows.
+template <typename Term>
 void MultiplyJointBlocks(const Model& model, const JointBlocks& G, const Eigen::VectorXd& v,
-                         Eigen::Ref<Eigen::VectorXd> out, BlockProduct product) {
+                         Eigen::Ref<Eigen::VectorXd> out, Term term) {
   for (int j = 0; j < model.num_joints(); ++j) {
     const Joint& joint = model.joint(JointIndex(j));
-    auto out_j = out.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows());
-    out_j.setZero();
+    const int m = joint.num_rows();
+    double* out_j = out.data() + model.joint_row_offset(JointIndex(j));
+    std::fill_n(out_j, m, 0.0);
     const auto G_j = G[static_cast<size_t>(j)];
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;
-      // Eigen nests the blocks by value, so the product may outlive the lambda's arguments.
-      out_j.noalias() += product(G_j.middleCols<kBodyCoords>(kBodyCoords * k),
-                                 v.segment<kBodyCoords>(kBodyCoords * b.value()));
+      const double* block = G_j.data() + static_cast<ptrdiff_t>(m) * kBodyCoords * k;
+      const double* v_b = v.data() + kBodyCoords * b.value();
+      for (int c = 0; c < kBodyCoords; ++c) {
+        const double* column = block + static_cast<ptrdiff_t>(m) * c;
+        for (int r = 0; r < m; ++r) out_j[r] += term(column[r], v_b[c]);
+      }
     }
   }
 }
@@ -337,15 +342,13 @@ void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::Vect
 
 void TangentKktSolver::MultiplyAbsJointJacobian(const Eigen::VectorXd& v,
                                                 Eigen::Ref<Eigen::VectorXd> out) const {
-  MultiplyJointBlocks(*model_, G_, v, out, [](const auto& G_jb, const auto& v_b) {
-    return G_jb.cwiseAbs() * v_b.cwiseAbs();
-  });
+  MultiplyJointBlocks(*model_, G_, v, out,
+                      [](double g, double x) { return std::abs(g) * std::abs(x); });
 }
 
 void TangentKktSolver::MultiplyJointJacobian(const Eigen::VectorXd& v,
                                              Eigen::Ref<Eigen::VectorXd> out) const {
-  MultiplyJointBlocks(*model_, G_, v, out,
-                      [](const auto& G_jb, const auto& v_b) { return G_jb * v_b; });
+  MultiplyJointBlocks(*model_, G_, v, out, [](double g, double x) { return g * x; });
 }
 
 }  // namespace orthodyn

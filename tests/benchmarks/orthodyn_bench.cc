@@ -57,30 +57,8 @@ void BM_FreeBodyRattleStep(benchmark::State& bench) {
 }
 BENCHMARK(BM_FreeBodyRattleStep)->Name("FreeBody/RattleStep");
 
-void BM_ChainForwardDynamics(benchmark::State& bench) {
-  const Model model = RevoluteChain(static_cast<int>(bench.range(0)));
-  const State s = DisplacedChain(model);
-  Workspace ws(model);
-  for (auto _ : bench) {
-    CalcForwardDynamics(model, s, &ws);
-    benchmark::DoNotOptimize(ws.xddot.data());
-  }
-  // seconds per body and call (printed with an SI prefix: 150n = 150 ns)
-  bench.counters["time_per_body"] = benchmark::Counter(
-      static_cast<double>(bench.range(0)),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-}
-BENCHMARK(BM_ChainForwardDynamics)
-    ->Name("Chain/ForwardDynamics")
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Arg(100000)
-    ->Unit(benchmark::kMicrosecond);
-
-// The same with the Schur complement's factorization forced either way: where kAuto's size
-// threshold (kSimplicialMaxRows) comes from.
+// Chain/ForwardDynamics/N with the Schur complement's factorization as kAuto chooses it, and
+// Chain/ForwardDynamics/{cholmod,simplicial}/N forced either way: where kAuto's rule comes from.
 void BM_ChainForwardDynamicsBy(benchmark::State& bench, SchurFactorization factorization) {
   const Model model = RevoluteChain(static_cast<int>(bench.range(0)));
   const State s = DisplacedChain(model);
@@ -91,10 +69,20 @@ void BM_ChainForwardDynamicsBy(benchmark::State& bench, SchurFactorization facto
     CalcForwardDynamics(model, s, &ws);
     benchmark::DoNotOptimize(ws.xddot.data());
   }
+  // seconds per body and call (printed with an SI prefix: 150n = 150 ns)
   bench.counters["time_per_body"] = benchmark::Counter(
       static_cast<double>(bench.range(0)),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
+BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, automatic, SchurFactorization::kAuto)
+    ->Name("Chain/ForwardDynamics")
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMicrosecond);
+
 BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, cholmod, SchurFactorization::kCholmod)
     ->Name("Chain/ForwardDynamics/cholmod")
     ->Arg(10)
