@@ -57,6 +57,13 @@ void BM_FreeBodyRattleStep(benchmark::State& bench) {
 }
 BENCHMARK(BM_FreeBodyRattleStep)->Name("FreeBody/RattleStep");
 
+// Every chain benchmark runs 10 to 10⁵ bodies, the range over which the cost per body is to stay
+// flat.
+void ChainSizes(benchmark::internal::Benchmark* b) {
+  for (int n : {10, 100, 1000, 10000, 100000}) b->Arg(n);
+  b->Unit(benchmark::kMicrosecond);
+}
+
 // Chain/ForwardDynamics/N with the Schur complement's factorization as kAuto chooses it, and
 // Chain/ForwardDynamics/{cholmod,simplicial}/N forced either way: where kAuto's rule comes from.
 void BM_ChainForwardDynamicsBy(benchmark::State& bench, SchurFactorization factorization) {
@@ -76,29 +83,14 @@ void BM_ChainForwardDynamicsBy(benchmark::State& bench, SchurFactorization facto
 }
 BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, automatic, SchurFactorization::kAuto)
     ->Name("Chain/ForwardDynamics")
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Arg(100000)
-    ->Unit(benchmark::kMicrosecond);
+    ->Apply(ChainSizes);
 
 BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, cholmod, SchurFactorization::kCholmod)
     ->Name("Chain/ForwardDynamics/cholmod")
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Arg(100000)
-    ->Unit(benchmark::kMicrosecond);
+    ->Apply(ChainSizes);
 BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, simplicial, SchurFactorization::kSimplicial)
     ->Name("Chain/ForwardDynamics/simplicial")
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Arg(100000)
-    ->Unit(benchmark::kMicrosecond);
+    ->Apply(ChainSizes);
 
 void BM_ChainRattleStep(benchmark::State& bench) {
   const Model model = RevoluteChain(static_cast<int>(bench.range(0)));
@@ -115,14 +107,7 @@ void BM_ChainRattleStep(benchmark::State& bench) {
   bench.counters["newton_per_step"] = static_cast<double>(rattle.stats().newton_iterations) /
                                       static_cast<double>(rattle.stats().steps);
 }
-BENCHMARK(BM_ChainRattleStep)
-    ->Name("Chain/RattleStep")
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Arg(100000)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ChainRattleStep)->Name("Chain/RattleStep")->Apply(ChainSizes);
 
 }  // namespace
 }  // namespace orthodyn
