@@ -57,6 +57,10 @@ void Rattle::Restart() {
   started_ = false;
   end_force_valid_ = false;
   history_ = 0;
+  // A new run refactors at its first state even when that equals where the last run ended: the
+  // factor was taken at the last run's time and reference angles, which a plugin joint's Jacobian
+  // may depend on, and a run must not depend on what ran before it (RunBatch).
+  ws_.scratch().x_factored.setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
 void Rattle::FactorAt(const State& state) {

@@ -79,3 +79,28 @@ TEST(Rattle, RejectsAStateOfTheWrongSizeOnALaterStep) {
 
 }  // namespace
 }  // namespace orthodyn
+
+namespace orthodyn {
+namespace {
+
+// A run after Restart() does not depend on the run before it: even from the very state the last
+// run ended in, its first step refactors (the old factor belongs to the old run's time), so two
+// factorizations per first step, as in a fresh Rattle.
+TEST(RattleRestart, TheFirstStepOfANewRunRefactors) {
+  const Model model = testing::HeavyTop();
+  State s = testing::SpinningTop(model);
+  Rattle fresh(model), reused(model);
+  State a = s;
+  for (int n = 0; n < 5; ++n) reused.Step(&a, 1e-3);
+  State b = a;
+  reused.Restart();
+  reused.Step(&a, 1e-3);
+  fresh.Step(&b, 1e-3);
+  EXPECT_EQ(reused.stats().numeric_factorizations, fresh.stats().numeric_factorizations);
+  EXPECT_EQ(reused.stats().numeric_factorizations, 2);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.xdot, b.xdot);
+}
+
+}  // namespace
+}  // namespace orthodyn

@@ -90,7 +90,8 @@ class ORTHODYN_EXPORT Rattle {
   void Step(State* state, double h, const Eigen::VectorXd* extra_force = nullptr);
 
   /// Starts a new run from whatever state the next Step gets: clears the stats and the initial
-  /// energy, keeps the symbolic analysis.
+  /// energy, the predictor and the numeric factor (the next Step refactors), keeps the symbolic
+  /// analysis.
   void Restart();
 
   const IntegratorStats& stats() const { return stats_; }
