@@ -305,8 +305,6 @@ void CholmodSolver::PivotsByRow(double* d) const {
   }
 }
 
-std::vector<int> CholmodSolver::permutation() const { return impl_->permutation; }
-
 int CholmodSolver::size() const { return impl_->L == nullptr ? 0 : static_cast<int>(impl_->L->n); }
 
 std::string CholmodSolver::method() const {

@@ -230,10 +230,10 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
       failure->residual = residual;
       failure->in_floors = in_floors;
       failure->element = ElementOfResidualRow(worst_row);
-      history_ = 0;
       failure->floor = worst_row < ws.phi_orth.size()
                            ? kOrthonormalityFloor
                            : ws.phi_floor(worst_row - ws.phi_orth.size());
+      history_ = 0;  // the corrections summed so far belong to a step that is not taken
       return false;
     }
     ws.s_orth = (-1.0 / h) * ws.phi_orth;

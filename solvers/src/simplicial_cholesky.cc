@@ -161,18 +161,6 @@ FactorStatus SimplicialCholesky::Solve(const double* b, double* x) {
   return FactorStatus{};
 }
 
-double SimplicialCholesky::rcond() const {
-  if (n_ == 0) return 1.0;
-  double smallest = l_values_[0], largest = l_values_[0];
-  for (int j = 0; j < n_; ++j) {
-    const double d = l_values_[static_cast<size_t>(l_col_ptr_[static_cast<size_t>(j)])];
-    smallest = std::min(smallest, d);
-    largest = std::max(largest, d);
-  }
-  const double ratio = smallest / largest;
-  return ratio * ratio;
-}
-
 void SimplicialCholesky::PivotsByRow(double* d) const {
   for (int k = 0; k < n_; ++k) {
     const double l_kk = l_values_[static_cast<size_t>(l_col_ptr_[static_cast<size_t>(k)])];

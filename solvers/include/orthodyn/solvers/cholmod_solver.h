@@ -68,8 +68,6 @@ class ORTHODYN_EXPORT CholmodSolver {
   /// The pivot belonging to each row of the original matrix (n entries written to d): D's
   /// diagonal for LDLᵀ, L_kk² for LLᵀ (simplicial or supernodal), mapped through the permutation.
   void PivotsByRow(double* d) const;
-  /// The fill-reducing ordering of the analysis: entry k is the row eliminated k-th.
-  std::vector<int> permutation() const;
   /// n, the order of the analysed matrix (0 before Analyze).
   int size() const;
 

@@ -8,12 +8,12 @@
 
 namespace orthodyn {
 
-/// A left-looking sparse LLᵀ in a pattern fixed at Analyze(), for the small systems where
-/// CHOLMOD's per-call work (copying and permuting the matrix, its general supernodal and
-/// simplicial drivers) costs more than the arithmetic: a robot's S has a few hundred entries.
-/// The ordering is given (CHOLMOD's fill-reducing one), so both factorizations eliminate in the
-/// same order and make the same fill; only the bookkeeping differs. Interface as CholmodSolver's
-/// kCholesky. Allocates nothing after Analyze(). Not thread-safe: one per Workspace.
+/// A left-looking sparse LLᵀ in a pattern fixed at Analyze(), for systems whose fronts are too
+/// narrow for supernodes (trees: a robot's S has a few hundred entries), where CHOLMOD's general
+/// drivers cost more than the arithmetic. The ordering is given (CHOLMOD's fill-reducing one), so
+/// both factorizations eliminate in the same order and make the same fill; only the bookkeeping
+/// differs. The calls are CholmodSolver's for kCholesky (values, Factorize, Solve, PivotsByRow).
+/// Allocates nothing after Analyze(). Not thread-safe: one per Workspace.
 class ORTHODYN_EXPORT SimplicialCholesky {
  public:
   /// Symbolic factorization of the n × n lower-triangular pattern (CSC, rows sorted) under the
@@ -26,15 +26,11 @@ class ORTHODYN_EXPORT SimplicialCholesky {
   FactorStatus Factorize();
   /// x = A⁻¹ b with the current factor; b and x have n entries and may alias.
   [[nodiscard]] FactorStatus Solve(const double* b, double* x);
-  /// (min/max diagonal of L)², the estimate CHOLMOD's rcond gives.
-  double rcond() const;
   /// L_kk² for each row of the original matrix, mapped through the permutation.
   void PivotsByRow(double* d) const;
   int size() const { return n_; }
   int num_analyses() const { return num_analyses_; }
   int num_factorizations() const { return num_factorizations_; }
-  /// Entries of L, for reports.
-  int factor_nonzeros() const { return static_cast<int>(l_values_.size()); }
 
  private:
   int n_ = 0;
