@@ -1,6 +1,7 @@
 # core/: sees its own headers, the generated orthodyn/export.h, Eigen and fmt, nothing else.
 orthodyn_add_room(core SOURCES
   src/body.cc
+  src/compliant_rows.cc
   src/error.cc
   src/force_element.cc
   src/invariants.cc

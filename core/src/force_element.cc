@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "orthodyn/core/compliant_rows.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/math.h"
 #include "orthodyn/core/model.h"
@@ -10,6 +11,10 @@
 namespace orthodyn {
 
 ForceElement::~ForceElement() = default;
+
+std::unique_ptr<CompliantRows> ForceElement::MakeCompliantRows(const Model&) const {
+  return nullptr;
+}
 
 void Gravity::AddGeneralizedForce(const Model& model, const State&,
                                   Eigen::Ref<Eigen::VectorXd> f) const {

@@ -52,6 +52,78 @@ Vec3 WorldPointVelocity(const State& state, BodyIndex b, const Vec3& p) {
   return b == kWorld ? Vec3::Zero() : Vec3(state.Xdot(b) * Homogeneous(p));
 }
 
+// g = q − q₀ on a joint whose velocities are the rates of its positions, so that ∂g/∂x restricted
+// to the joint's admissible motions is its velocity map V: the force Gᵀλ is then Vᵀτ, the effort
+// the explicit element applies, with τ = λ.
+class JointCoordinateRows final : public CompliantRows {
+ public:
+  JointCoordinateRows(const std::string& element, const Joint& joint, double stiffness,
+                      double damping, const Eigen::VectorXd& rest)
+      : CompliantRows(element, joint.bodies(), stiffness, damping), joint_(&joint), rest_(rest) {}
+  int num_rows() const override { return joint_->num_velocities(); }
+
+ private:
+  void DoCalcResidual(const JointInput& in, Eigen::Ref<Eigen::VectorXd> phi) const override {
+    joint_->CalcPositions(in, phi);
+    phi -= rest_;
+  }
+  void DoCalcJacobian(const JointInput& in, Eigen::Ref<Eigen::MatrixXd> G) const override {
+    joint_->CalcVelocityMap(in, G);
+  }
+  // g̈ = V ẍ + V̇ ẋ.
+  void DoCalcGamma(const JointInput& in, Eigen::Ref<Eigen::VectorXd> gamma) const override {
+    joint_->CalcVelocityMapBias(in, gamma);
+    gamma = -gamma;
+  }
+
+  const Joint* joint_;
+  Eigen::VectorXd rest_;
+};
+
+// g = L − L₀ for the line between two body points; ∂L/∂X = n [pᵀ 1] per end (p the point in body
+// coordinates, n the unit direction from a to b), negative at a.
+class PointDistanceRow final : public CompliantRows {
+ public:
+  PointDistanceRow(const std::string& element, BodyIndex a, const Vec3& point_a, BodyIndex b,
+                   const Vec3& point_b, double stiffness, double damping, double rest_length)
+      : CompliantRows(element, {a, b}, stiffness, damping),
+        point_a_(point_a),
+        point_b_(point_b),
+        rest_length_(rest_length) {}
+  int num_rows() const override { return 1; }
+
+ private:
+  Vec3 Separation(const JointInput& in) const {
+    return in.X(1) * Homogeneous(point_b_) - in.X(0) * Homogeneous(point_a_);
+  }
+  void DoCalcResidual(const JointInput& in, Eigen::Ref<Eigen::VectorXd> phi) const override {
+    phi(0) = Separation(in).norm() - rest_length_;
+  }
+  void DoCalcJacobian(const JointInput& in, Eigen::Ref<Eigen::MatrixXd> G) const override {
+    const Vec3 d = Separation(in);
+    const double L = d.norm();
+    const Vec3 n = L > 0.0 ? Vec3(d / L) : Vec3::Zero();
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Vector4d p = Homogeneous(k == 0 ? point_a_ : point_b_);
+      const double sign = k == 0 ? -1.0 : 1.0;
+      for (int c = 0; c < 4; ++c) {
+        G.block<1, 3>(0, kBodyCoords * k + 3 * c) = (sign * p(c)) * n.transpose();
+      }
+    }
+  }
+  // L̈ = n·d̈ + (|ḋ|² − (n·ḋ)²) / L.
+  void DoCalcGamma(const JointInput& in, Eigen::Ref<Eigen::VectorXd> gamma) const override {
+    const Vec3 d = Separation(in);
+    const double L = d.norm();
+    const Vec3 ddot =
+        in.Xdot(1) * Homogeneous(point_b_) - in.Xdot(0) * Homogeneous(point_a_);
+    gamma(0) = L > 0.0 ? -(ddot.squaredNorm() - std::pow(ddot.dot(d) / L, 2)) / L : 0.0;
+  }
+
+  Vec3 point_a_, point_b_;
+  double rest_length_;
+};
+
 }  // namespace
 
 JointEffort::JointEffort(std::string name, JointIndex joint, Eigen::VectorXd tau)
@@ -73,12 +145,13 @@ void JointEffort::AddGeneralizedForce(const Model& model, const State& state,
 }
 
 JointSpringDamper::JointSpringDamper(std::string name, JointIndex joint, double stiffness,
-                                     double damping, Eigen::VectorXd rest_position)
+                                     double damping, Eigen::VectorXd rest_position, ForcePath path)
     : ForceElement(std::move(name)),
       joint_(joint),
       stiffness_(stiffness),
       damping_(damping),
-      rest_(std::move(rest_position)) {
+      rest_(std::move(rest_position)),
+      path_(path) {
   RequireFinite(std::isfinite(stiffness) && std::isfinite(damping) && rest_.allFinite(),
                 this->name());
   if (stiffness < 0.0 || damping < 0.0) {
@@ -116,6 +189,15 @@ void JointSpringDamper::AddGeneralizedForce(const Model& model, const State& sta
   internal::ScatterEffort(joint, V, tau, f);
 }
 
+std::unique_ptr<CompliantRows> JointSpringDamper::MakeCompliantRows(const Model& model) const {
+  const Joint& joint = model.joint(joint_);
+  if (path_ != ForcePath::kCompliant || (stiffness_ == 0.0 && damping_ == 0.0) ||
+      !joint.velocities_are_position_rates()) {
+    return nullptr;
+  }
+  return std::make_unique<JointCoordinateRows>(name(), joint, stiffness_, damping_, rest_);
+}
+
 double JointSpringDamper::PotentialEnergy(const Model& model, const State& state) const {
   if (stiffness_ == 0.0) return 0.0;
   const Joint& joint = model.joint(joint_);
@@ -127,7 +209,7 @@ double JointSpringDamper::PotentialEnergy(const Model& model, const State& state
 
 PointSpringDamper::PointSpringDamper(std::string name, BodyIndex body_a, const Vec3& point_a,
                                      BodyIndex body_b, const Vec3& point_b, double stiffness,
-                                     double damping, double rest_length)
+                                     double damping, double rest_length, ForcePath path)
     : ForceElement(std::move(name)),
       body_a_(body_a),
       body_b_(body_b),
@@ -135,7 +217,8 @@ PointSpringDamper::PointSpringDamper(std::string name, BodyIndex body_a, const V
       point_b_(point_b),
       stiffness_(stiffness),
       damping_(damping),
-      rest_length_(rest_length) {
+      rest_length_(rest_length),
+      path_(path) {
   RequireFinite(point_a.allFinite() && point_b.allFinite() && std::isfinite(stiffness) &&
                     std::isfinite(damping) && std::isfinite(rest_length),
                 this->name());
@@ -174,6 +257,12 @@ void PointSpringDamper::AddGeneralizedForce(const Model&, const State& state,
     Eigen::Map<Mat34>(f.data() + kBodyCoords * body_b_.value()).noalias() +=
         force_on_b * Homogeneous(point_b_).transpose();
   }
+}
+
+std::unique_ptr<CompliantRows> PointSpringDamper::MakeCompliantRows(const Model&) const {
+  if (path_ != ForcePath::kCompliant || (stiffness_ == 0.0 && damping_ == 0.0)) return nullptr;
+  return std::make_unique<PointDistanceRow>(name(), body_a_, point_a_, body_b_, point_b_,
+                                            stiffness_, damping_, rest_length_);
 }
 
 double PointSpringDamper::PotentialEnergy(const Model&, const State& state) const {

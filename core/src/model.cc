@@ -45,6 +45,11 @@ std::string Model::BodyLabel(BodyIndex b) const {
   return fmt::format("body '{}'", body(b).name());
 }
 
+std::string Model::RowGroupLabel(int g) const {
+  if (g < num_joints()) return fmt::format("joint '{}'", joint(JointIndex(g)).name());
+  return fmt::format("force element '{}'", compliant_group(g - num_joints()).name());
+}
+
 ModelBuilder::ModelBuilder() : model_(new Model()) {}
 ModelBuilder::~ModelBuilder() = default;
 
@@ -127,6 +132,18 @@ void ModelBuilder::SetGravity(const Vec3& g) {
 Model ModelBuilder::Build() && {
   if (model_->bodies_.empty()) throw ModelError("ModelBuilder::Build(): the model has no bodies");
   for (const auto& element : model_->forces_) element->CheckModel(*model_);
+  Model& model = *model_;
+  model.compliant_element_.assign(model.forces_.size(), false);
+  int offset = model.num_joint_rows_;
+  for (size_t i = 0; i < model.forces_.size(); ++i) {
+    std::unique_ptr<CompliantRows> rows = model.forces_[i]->MakeCompliantRows(model);
+    if (rows == nullptr) continue;
+    model.compliant_element_[i] = true;
+    model.compliant_offsets_.push_back(offset);
+    offset += rows->num_rows();
+    model.compliant_.push_back(std::move(rows));
+  }
+  model.num_compliant_rows_ = offset - model.num_joint_rows_;
   Model built = std::move(*model_);
   model_.reset(new Model());
   return built;

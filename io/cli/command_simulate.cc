@@ -60,13 +60,6 @@ void PrintSummary(const SimulateArguments& args, const Robot& robot, const StepP
   }
   line(fmt::format("status: {}", status));
   line(fmt::format("steps: {}", steps_taken));
-  const StiffnessReport stiffness = robot.stiffness();
-  if (stiffness.max_substeps > 1) {
-    line(fmt::format(
-        "substeps: {} RATTLE steps, up to {} per step, for '{}' (h·d/m = {:.3g}: "
-        "explicit dampers need at most 1)",
-        stats.steps, stiffness.max_substeps, stiffness.element, args.dt * stiffness.rate));
-  }
   line(fmt::format("simulated time: {:.6g} s", robot.time()));
   line(fmt::format("cpu time: {:.6g} s", times.cpu));
   line(fmt::format("wall time: {:.6g} s", times.wall));
@@ -89,8 +82,11 @@ void PrintSummary(const SimulateArguments& args, const Robot& robot, const StepP
                                          static_cast<double>(stats.steps)
                                    : 0.0));
   line(fmt::format("factorizations: {}", stats.numeric_factorizations));
-  line(fmt::format("rejected steps: {} (Newton did not converge; each retried as two halves)",
-                   stats.rejected_steps));
+  line(fmt::format(
+      "rejected steps: {} (Newton did not converge {}, factorization failed {}, not finite {}; "
+      "each retried as two halves)",
+      stats.rejected_steps, stats.rejected_newton, stats.rejected_factorization,
+      stats.rejected_not_finite));
   if (!args.out.empty()) line(fmt::format("trajectory: {}", args.out));
   std::cout << out << std::flush;
 }

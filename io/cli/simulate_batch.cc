@@ -91,8 +91,6 @@ void PrintBatchSummary(const SimulateArguments& args, const std::string& robot_n
   // Sums in run order and maxima: the same numbers for every thread count.
   std::int64_t steps = 0, rejected = 0;
   double simulated = 0.0, max_position = 0.0, max_velocity = 0.0, max_drift = 0.0;
-  int max_substeps = 1;
-  std::string stiff_element;
   for (const BatchRunOutcome& r : runs) {
     steps += r.steps;
     rejected += r.stats.rejected_steps;
@@ -100,16 +98,8 @@ void PrintBatchSummary(const SimulateArguments& args, const std::string& robot_n
     max_position = std::max(max_position, r.stats.max_position_residual);
     max_velocity = std::max(max_velocity, r.stats.max_velocity_residual);
     max_drift = std::max(max_drift, r.energy.max_drift);
-    if (r.stiffness.max_substeps > max_substeps) {
-      max_substeps = r.stiffness.max_substeps;
-      stiff_element = r.stiffness.element;
-    }
   }
   line(fmt::format("steps: {} (all runs)", steps));
-  if (max_substeps > 1) {
-    line(fmt::format("substeps: up to {} per step, for '{}' (explicit dampers)", max_substeps,
-                     stiff_element));
-  }
   line(fmt::format("simulated time: {:.6g} s (all runs)", simulated));
   line(fmt::format("cpu time: {:.6g} s", batch.cpu));
   line(fmt::format("wall time: {:.6g} s", batch.wall));
@@ -201,7 +191,6 @@ BatchOutcome SimulateBatch(const SimulateArguments& args, const StepPlan& plan,
           outcome.q = r->q();
           outcome.stats = r->stats();
           outcome.energy = r->energy();
-          outcome.stiffness = r->stiffness();
           batch.runs[static_cast<size_t>(i)] = std::move(outcome);
         };
       });

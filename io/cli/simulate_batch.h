@@ -36,7 +36,6 @@ struct BatchRunOutcome {
   Eigen::VectorXd q;  ///< the last q (URDF order)
   IntegratorStats stats;
   EnergyBalance energy;
-  StiffnessReport stiffness;
 };
 
 struct BatchOutcome {

@@ -42,13 +42,6 @@ std::optional<BodyIndex> BaseBody(const UrdfModel& urdf) {
   return urdf.free_bodies.front();
 }
 
-// RATTLE evaluates joint dampers and springs explicitly. For one coordinate with effective inverse
-// inertia m⁻¹ = (M_q⁻¹)_jj the step multiplies its velocity by 1 − z + z²/2, z = h d m⁻¹ (a
-// damper), and is stable while h √(k m⁻¹) < 2 (a spring); both break down on light links with URDF
-// damping (z1's gripper at 1 ms). Substeps keep each number at or below this, half the stability
-// limit.
-constexpr double kMaxExplicitStiffness = 1.0;
-
 void CheckSize(const char* what, Eigen::Index size, int expected) {
   if (size != expected) {
     throw StateError(fmt::format("Robot: {} has {} entries, expected {}", what, size, expected));
@@ -294,51 +287,12 @@ struct Robot::Impl {
     return nonconservative_force.dot(state.xdot);
   }
 
-  // The largest d m⁻¹ and √(k m⁻¹) (1/s) over the joint springs and dampers at the current state.
-  // m⁻¹ is the response of a coordinate's acceleration to a unit effort on it: two forward
-  // dynamics per coordinate, once per run.
-  void MeasureStiffness() {
-    stiffest_rate = 0.0;
-    stiffest_element.clear();
-    Eigen::VectorXd unit = Eigen::VectorXd::Zero(space.num_velocities());
-    Eigen::VectorXd baseline;
-    bool have_baseline = false;
-    for (const auto& element : model().force_elements()) {
-      const auto* spring = dynamic_cast<const JointSpringDamper*>(element.get());
-      if (spring == nullptr || (spring->damping() == 0.0 && spring->stiffness() == 0.0)) continue;
-      const int offset = space.velocity_offset(spring->joint());
-      if (offset < 0) continue;
-      if (!have_baseline) {
-        CalcDynamics(state, unit);
-        space.GetVelocityDerivatives(state, dynamics.xddot, &baseline);
-        have_baseline = true;
-      }
-      const int nv = model().joint(spring->joint()).num_velocities();
-      for (int i = offset; i < offset + nv; ++i) {
-        unit(i) = 1.0;
-        CalcDynamics(state, unit);
-        unit(i) = 0.0;
-        space.GetVelocityDerivatives(state, dynamics.xddot, &vdot_space);
-        const double inverse_inertia = std::max(0.0, vdot_space(i) - baseline(i));
-        const double rate = std::max(spring->damping() * inverse_inertia,
-                                     std::sqrt(spring->stiffness() * inverse_inertia));
-        if (rate > stiffest_rate) {
-          stiffest_rate = rate;
-          stiffest_element = spring->name();
-        }
-      }
-    }
-    dynamics_current = false;
-  }
-
   void StartRun(double t) {
     state.t = t;
     StateChanged();
-    MeasureStiffness();
     rattle.Restart();
     has_effort = false;
     tau_space.setZero();
-    substeps = 1;
     energy = EnergyBalance{};
     energy.conservative = !has_nonconservative_elements;
     if (track_energy) {
@@ -348,13 +302,10 @@ struct Robot::Impl {
     dynamics_current = false;
   }
 
+  // Joint springs and dampers are compliant rows of RATTLE's system by default (stable at any
+  // step); elements on the explicit path rely on RATTLE's step rejection.
   void Advance(double h) {
-    const double number = h * stiffest_rate;
-    const int n = number > kMaxExplicitStiffness
-                      ? static_cast<int>(std::ceil(number / kMaxExplicitStiffness))
-                      : 1;
-    substeps = std::max(substeps, n);
-    for (int k = 0; k < n; ++k) AdvanceOnce(h / n);
+    AdvanceOnce(h);
     StateChanged();
   }
 
@@ -449,9 +400,6 @@ struct Robot::Impl {
   bool dynamics_current = false;
   bool track_energy = true;
   double element_power = 0.0;    // ElementPower() at the current state
-  double stiffest_rate = 0.0;    // 1/s, see MeasureStiffness
-  std::string stiffest_element;  // the force element it belongs to
-  int substeps = 1;              // the most substeps a Step took in this run
   EnergyBalance energy;
 };
 
@@ -749,9 +697,5 @@ void Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
 const State& Robot::state() const { return impl_->state; }
 const IntegratorStats& Robot::stats() const { return impl_->rattle.stats(); }
 const EnergyBalance& Robot::energy() const { return impl_->energy; }
-
-StiffnessReport Robot::stiffness() const {
-  return {impl_->stiffest_rate, impl_->stiffest_element, impl_->substeps};
-}
 
 }  // namespace orthodyn

@@ -8,10 +8,13 @@
 
 namespace orthodyn {
 
-void CalcGeneralizedForces(const Model& model, const State& state, Eigen::Ref<Eigen::VectorXd> f) {
+void CalcGeneralizedForces(const Model& model, const State& state, Eigen::Ref<Eigen::VectorXd> f,
+                           ForceSelection selection) {
   f.setZero();
-  for (const auto& element : model.force_elements()) {
-    element->AddGeneralizedForce(model, state, f);
+  const auto& elements = model.force_elements();
+  for (size_t i = 0; i < elements.size(); ++i) {
+    if (selection == ForceSelection::kExplicitOnly && model.is_compliant_element(i)) continue;
+    elements[i]->AddGeneralizedForce(model, state, f);
   }
 }
 
@@ -32,11 +35,10 @@ void CalcGamma(const Model& model, const State& state, SolverScratch* scratch) {
     scratch->s_orth.segment<kOrthonormalityRows>(kOrthonormalityRows * b) << C(0, 0), C(0, 1),
         C(0, 2), C(1, 1), C(1, 2), C(2, 2);
   }
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    joint.CalcGamma(
-        scratch->inputs.input(j),
-        scratch->s_joint.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows()));
+  for (int j = 0; j < scratch->inputs.num_groups(); ++j) {
+    const Joint& joint = model.row_group(j);
+    joint.CalcGamma(scratch->inputs.input(j),
+                    scratch->s_joint.segment(model.row_group_offset(j), joint.num_rows()));
   }
 }
 

@@ -4,15 +4,16 @@
 #include "orthodyn/core/world.h"
 
 namespace orthodyn {
-JointInputs::JointInputs(const Model& model) : model_(&model) {
+JointInputs::JointInputs(const Model& model, int num_groups) : model_(&model) {
+  if (num_groups < 0) num_groups = model.num_joints();
   size_t total = 0;
-  for (int j = 0; j < model.num_joints(); ++j) {
+  for (int j = 0; j < num_groups; ++j) {
     offsets_.push_back(total);
-    total += static_cast<size_t>(model.joint(JointIndex(j)).num_bodies());
+    total += static_cast<size_t>(model.row_group(j).num_bodies());
   }
   x_ptrs_.assign(total, kWorldCoordinates);
   xdot_ptrs_.assign(total, kWorldVelocity);
-  inputs_.resize(static_cast<size_t>(model.num_joints()));
+  inputs_.resize(static_cast<size_t>(num_groups));
 }
 
 void JointInputs::Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, double t,
@@ -21,8 +22,8 @@ void JointInputs::Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, do
       reference_positions != nullptr && reference_positions->size() == model_->num_joint_positions()
           ? reference_positions->data()
           : nullptr;
-  for (int j = 0; j < model_->num_joints(); ++j) {
-    const Joint& joint = model_->joint(JointIndex(j));
+  for (int j = 0; j < num_groups(); ++j) {
+    const Joint& joint = model_->row_group(j);
     const size_t off = offsets_[static_cast<size_t>(j)];
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
@@ -45,10 +46,9 @@ void JointInputs::Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, do
 
 void CalcJointResiduals(const Model& model, const JointInputs& inputs,
                         Eigen::Ref<Eigen::VectorXd> phi) {
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    joint.CalcResidual(inputs.input(j),
-                       phi.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows()));
+  for (int j = 0; j < inputs.num_groups(); ++j) {
+    const Joint& joint = model.row_group(j);
+    joint.CalcResidual(inputs.input(j), phi.segment(model.row_group_offset(j), joint.num_rows()));
   }
 }
 

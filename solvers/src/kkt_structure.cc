@@ -25,9 +25,9 @@ void MakeAugmentedPattern(const Model& model, KktStructure* s) {
     }
   };
   for (int b = 0; b < nb; ++b) add_body_block(b, b);
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    const int off = body_rows + model.joint_row_offset(JointIndex(j));
+  for (int j = 0; j < s->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
+    const int off = body_rows + model.row_group_offset(j);
     for (int k1 = 0; k1 < joint.num_bodies(); ++k1) {
       const BodyIndex b1 = joint.bodies()[static_cast<size_t>(k1)];
       if (b1 == kWorld) continue;
@@ -65,10 +65,10 @@ void MakeAugmentedPattern(const Model& model, KktStructure* s) {
       block.col_start.push_back(slot(kTangentDim * block.row_body + first_row, col) - first_row);
     }
   }
-  p.a_col_start.resize(static_cast<size_t>(model.num_joints()));
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    const int off = body_rows + model.joint_row_offset(JointIndex(j));
+  p.a_col_start.resize(static_cast<size_t>(s->num_groups));
+  for (int j = 0; j < s->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
+    const int off = body_rows + model.row_group_offset(j);
     auto& starts = p.a_col_start[static_cast<size_t>(j)];
     starts.resize(static_cast<size_t>(joint.num_bodies()));
     for (int k = 0; k < joint.num_bodies(); ++k) {
@@ -84,13 +84,23 @@ void MakeAugmentedPattern(const Model& model, KktStructure* s) {
 
 }  // namespace
 
-std::shared_ptr<const KktStructure> MakeKktStructure(const Model& model, ReducedSolve method) {
+std::shared_ptr<const KktStructure> MakeKktStructure(const Model& model, ReducedSolve method,
+                                                     bool with_compliant_rows) {
   auto s = std::make_shared<KktStructure>();
-  const int nj = model.num_joints();
-  s->num_rows = model.num_joint_rows();
+  s->use_augmented = method == ReducedSolve::kAugmented;
+  for (int b = 0; b < model.num_bodies(); ++b) {
+    if (!model.body(BodyIndex(b)).has_definite_tangent_inertia()) s->use_augmented = true;
+  }
+  // The augmented path refines against δ = 0 on every row; compliant rows, whose (2,2) entries
+  // are not 0, are not part of it, and their elements stay explicit there.
+  s->compliant_rows = with_compliant_rows && !s->use_augmented && model.num_compliant_groups() > 0;
+  s->num_groups = model.num_joints() + (s->compliant_rows ? model.num_compliant_groups() : 0);
+  s->num_joint_rows = model.num_joint_rows();
+  s->num_rows = s->num_joint_rows + (s->compliant_rows ? model.num_compliant_rows() : 0);
+  const int nj = s->num_groups;
   s->body_joints.resize(static_cast<size_t>(model.num_bodies()));
   for (int j = 0; j < nj; ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
+    const Joint& joint = model.row_group(j);
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b != kWorld) s->body_joints[static_cast<size_t>(b.value())].emplace_back(j, k);
@@ -114,12 +124,12 @@ std::shared_ptr<const KktStructure> MakeKktStructure(const Model& model, Reduced
   s->col_ptr.assign(1, 0);
   std::vector<std::vector<std::pair<int, int>>> block_offset(static_cast<size_t>(nj));
   for (int jc = 0; jc < nj; ++jc) {
-    const int m_c = model.joint(JointIndex(jc)).num_rows();
+    const int m_c = model.row_group(jc).num_rows();
     for (int ci = 0; ci < m_c; ++ci) {
       int count = 0;
       for (int jr : lower_neighbours[static_cast<size_t>(jc)]) {
-        const int m_r = model.joint(JointIndex(jr)).num_rows();
-        const int off_r = model.joint_row_offset(JointIndex(jr));
+        const int m_r = model.row_group(jr).num_rows();
+        const int off_r = model.row_group_offset(jr);
         const int first = (jr == jc) ? ci : 0;
         if (ci == 0) block_offset[static_cast<size_t>(jc)].emplace_back(jr, count);
         for (int ri = first; ri < m_r; ++ri) s->row_index.push_back(off_r + ri);
@@ -130,7 +140,7 @@ std::shared_ptr<const KktStructure> MakeKktStructure(const Model& model, Reduced
   }
 
   auto column_start = [&](int jr, int jc, int ci) {
-    const int off_c = model.joint_row_offset(JointIndex(jc));
+    const int off_c = model.row_group_offset(jc);
     int in_column = 0;
     for (const auto& [joint, offset] : block_offset[static_cast<size_t>(jc)]) {
       if (joint == jr) {
@@ -149,15 +159,11 @@ std::shared_ptr<const KktStructure> MakeKktStructure(const Model& model, Reduced
       for (const auto& [j2, k2] : s->body_joints[b]) {
         if (j1 < j2) continue;
         KktStructure::Coupling c{j1, j2, k1, k2, static_cast<int>(b), {}};
-        const int m_c = model.joint(JointIndex(j2)).num_rows();
+        const int m_c = model.row_group(j2).num_rows();
         for (int ci = 0; ci < m_c; ++ci) c.col_start.push_back(column_start(j1, j2, ci));
         s->couplings.push_back(std::move(c));
       }
     }
-  }
-  s->use_augmented = method == ReducedSolve::kAugmented;
-  for (int b = 0; b < model.num_bodies(); ++b) {
-    if (!model.body(BodyIndex(b)).has_definite_tangent_inertia()) s->use_augmented = true;
   }
   if (s->use_augmented) MakeAugmentedPattern(model, s.get());
   return s;

@@ -20,7 +20,7 @@ constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 // Round-off floor of an orthonormality row r_kᵀr_l − δ_kl: ε |G_i| |x| with |G_i| |x| ≤ 2.
 constexpr double kOrthonormalityFloor = 2.0 * kEpsilon;
 
-double MaxAbs(const Eigen::VectorXd& v) { return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff(); }
+double MaxAbs(const Eigen::Ref<const Eigen::VectorXd>& v) { return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff(); }
 
 double OrthonormalityVelocityResidual(const State& state) {
   double worst = 0.0;
@@ -33,15 +33,42 @@ double OrthonormalityVelocityResidual(const State& state) {
 
 }  // namespace
 
+namespace {
+WorkspaceOptions WithCompliantRows(const Model& model, WorkspaceOptions options) {
+  options.compliant_rows = model.num_compliant_groups() > 0;
+  return options;
+}
+}  // namespace
+
 Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions workspace_options)
-    : model_(&model), options_(options), ws_(model, workspace_options) {
+    : model_(&model), options_(options), ws_(model, WithCompliantRows(model, workspace_options)) {
   stats_.symbolic_analyses = ws_.num_symbolic_analyses();
-  for (const auto& element : model.force_elements()) {
-    velocity_dependent_forces_ = velocity_dependent_forces_ || element->depends_on_velocity();
+  const KktStructure& structure = ws_.scratch().kkt.structure();
+  const auto& elements = model.force_elements();
+  for (size_t i = 0; i < elements.size(); ++i) {
+    const bool solved_for = structure.compliant_rows && model.is_compliant_element(i);
+    velocity_dependent_forces_ =
+        velocity_dependent_forces_ || (!solved_for && elements[i]->depends_on_velocity());
   }
   if (!velocity_dependent_forces_) end_force_.setZero(model.num_coordinates());
+  num_joint_rows_ = structure.num_joint_rows;
+  num_compliant_rows_ = structure.num_rows - structure.num_joint_rows;
+  for (Eigen::VectorXd* v :
+       {&compliant_k_, &compliant_d_, &compliant_a_, &compliant_D_, &compliant_c1_, &compliant_e_,
+        &first_kick_a_, &g_start_, &gdot_start_, &g_end_, &lambda_c_, &floor_base_c_}) {
+    v->setZero(num_compliant_rows_);
+  }
+  for (int i = 0; i < (structure.compliant_rows ? model.num_compliant_groups() : 0); ++i) {
+    const CompliantRows& rows = model.compliant_group(i);
+    const int off = model.row_group_offset(model.num_joints() + i) - num_joint_rows_;
+    compliant_k_.segment(off, rows.num_rows()).setConstant(rows.stiffness());
+    compliant_d_.segment(off, rows.num_rows()).setConstant(rows.damping());
+  }
+  start_x_.setZero(model.num_coordinates());
+  start_xdot_.setZero(model.num_coordinates());
+  start_reference_.setZero(model.num_joint_positions());
   const Eigen::Index n_orth = kOrthonormalityRows * model.num_bodies();
-  const Eigen::Index n_joint = model.num_joint_rows();
+  const Eigen::Index n_joint = structure.num_rows;
   for (Eigen::VectorXd* v : {&correction_orth_, &last_correction_orth_, &total_orth_}) {
     v->setZero(n_orth);
   }
@@ -63,11 +90,41 @@ void Rattle::Restart() {
   ws_.scratch().x_factored.setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
-void Rattle::FactorAt(const State& state) {
+void Rattle::FactorAt(const State& state, double h) {
   internal::SolverScratch& s = ws_.scratch();
+  if (num_compliant_rows_ > 0 && h != compliance_h_) {
+    s.kkt.SetCompliantRows(h, compliant_k_, compliant_d_);
+    compliance_h_ = h;
+  }
   s.inputs.Bind(state.x, nullptr, state.t, &state.reference_positions);
   s.kkt.Factorize(state.x, s.inputs, state.t);
   s.x_factored = state.x;
+  if (num_compliant_rows_ > 0) {
+    compliant_a_ = s.kkt.compliant_weight();
+    compliant_D_ = s.kkt.compliance();
+  }
+}
+
+void Rattle::EvalCompliantRows(const State& state) {
+  internal::SolverScratch& s = ws_.scratch();
+  s.inputs.Bind(state.x, nullptr, state.t, &state.reference_positions);
+  CalcJointResiduals(*model_, s.inputs, s.phi_joint);
+  g_start_ = s.phi_joint.tail(num_compliant_rows_);
+  s.kkt.MultiplyJointJacobian(state.xdot, s.phi_joint);  // the factor is at state.x
+  gdot_start_ = s.phi_joint.tail(num_compliant_rows_);
+}
+
+void Rattle::RestoreStart(State* state) {
+  state->x = start_x_;
+  state->xdot = start_xdot_;
+  state->t = start_t_;
+  if (state->reference_positions.size() == start_reference_.size()) {
+    state->reference_positions = start_reference_;
+  }
+  history_ = 0;
+  end_force_valid_ = false;
+  // The factor belongs to the failed end point; the next attempt refactors at the start.
+  ws_.scratch().x_factored.setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
 double Rattle::ResidualInFloors(int* worst_row) const {
@@ -93,8 +150,7 @@ std::string Rattle::ElementOfResidualRow(int row) const {
   const internal::SolverScratch& s = ws_.scratch();
   const int n_orth = static_cast<int>(s.phi_orth.size());
   if (row >= n_orth) {
-    const int j = s.kkt.structure().row_joint[static_cast<size_t>(row - n_orth)];
-    return fmt::format("joint '{}'", model.joint(JointIndex(j)).name());
+    return model.RowGroupLabel(s.kkt.structure().row_joint[static_cast<size_t>(row - n_orth)]);
   }
   const int b = row / kOrthonormalityRows;
   return fmt::format("body '{}' (orthonormality of R)", model.body(BodyIndex(b)).name());
@@ -127,15 +183,29 @@ void Rattle::AdvanceBy(State* state, double h, const Eigen::VectorXd* extra_forc
   // the farther the step turns the bodies (its matrix is the one at x_n), so two half steps
   // converge where one did not; they are RATTLE steps too, and more accurate.
   ++stats_.rejected_steps;
+  using Kind = NewtonFailure::Kind;
+  if (failure.kind == Kind::kNewton) ++stats_.rejected_newton;
+  if (failure.kind == Kind::kFactorization) ++stats_.rejected_factorization;
+  if (failure.kind == Kind::kNotFinite) ++stats_.rejected_not_finite;
   if (halvings == options_.max_step_halvings) {
+    std::string what;
+    if (failure.kind == Kind::kNewton) {
+      what = fmt::format(
+          "Newton on the position constraints did not converge in {} iterations (max |Φ| = "
+          "{:.3g}; worst row at {}: {:.3g} times its round-off floor {:.3g}, tolerance {:g} "
+          "floors)",
+          failure.iterations, failure.residual, failure.element, failure.in_floors, failure.floor,
+          options_.newton_roundoff_factor);
+    } else if (failure.kind == Kind::kFactorization) {
+      what = fmt::format("the factorization at the end of the step failed: {}", failure.message);
+    } else {
+      what = fmt::format("the velocities at the end of the step are not finite (first at {})",
+                         failure.element);
+    }
     throw NumericalError(
-        fmt::format(
-            "t = {:.6g}: RATTLE: Newton on the position constraints did not converge in "
-            "{} iterations (max |Φ| = {:.3g}; worst row at {}: {:.3g} times its "
-            "round-off floor {:.3g}, tolerance {:g} floors) at h = {:.3g}, the step halved {} "
-            "times; try a smaller step",
-            failure.t, failure.iterations, failure.residual, failure.element, failure.in_floors,
-            failure.floor, options_.newton_roundoff_factor, h, halvings),
+        fmt::format("t = {:.6g}: RATTLE: {} at h = {:.3g}, the step halved {} times; the state is "
+                    "the last one reached",
+                    failure.t, what, h, halvings),
         failure.t, failure.element, failure.iterations, failure.residual);
   }
   AdvanceBy(state, 0.5 * h, extra_force, halvings + 1);
@@ -146,9 +216,14 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
                      NewtonFailure* failure) {
   const Model& model = *model_;
   internal::SolverScratch& ws = ws_.scratch();
-  // The factor is reused from the previous step unless the caller moved the state.
+  const Eigen::Index n_c = num_compliant_rows_;
+  const Eigen::Index n_j = num_joint_rows_;
+  // The factor is reused from the previous step unless the caller moved the state (or, with
+  // compliant rows, the step changed: their diagonal depends on h).
   const bool moved = state->x != ws.x_factored;
-  if (moved) FactorAt(*state);
+  // A start that cannot be factored is the caller's state: no smaller step helps, so it throws.
+  if (moved || (n_c > 0 && h != compliance_h_)) FactorAt(*state, h);
+  if (n_c > 0 && moved) EvalCompliantRows(*state);
 
   const double t = state->t;
   // Round-off floors of the joint rows (RattleOptions): ε (|G_i| |x| + max(1, max |x|)) with G
@@ -156,6 +231,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   ws.kkt.MultiplyAbsJointJacobian(state->x, ws.phi_floor);
   const double coordinate_scale = std::max(1.0, MaxAbs(state->x));
   ws.phi_floor = kEpsilon * (ws.phi_floor.array() + coordinate_scale).matrix();
+  if (n_c > 0) floor_base_c_ = ws.phi_floor.tail(n_c);
 
   // First half kick and drift. Start from u = ẋ + h/2 ẍ, the solution of the KKT system at x_n
   // with right-hand side (M ẋ + h/2 f, h/2 γ); Newton corrections (0, −Φ/h) keep its first block.
@@ -166,7 +242,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   if (reuse_force) {
     ws.f = end_force_;
   } else {
-    CalcGeneralizedForces(model, *state, ws.f);
+    CalcGeneralizedForces(model, *state, ws.f, ForceSelection::kExplicitOnly);
   }
   if (extra_force != nullptr) ws.f += *extra_force;
   MultiplyMassMatrix(model, state->xdot, ws.rhs);
@@ -174,6 +250,17 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   internal::CalcGamma(model, *state, &ws);
   ws.s_orth *= 0.5 * h;
   ws.s_joint *= 0.5 * h;
+  // Compliant rows (rattle.h): α g_{n+1} + (k/2 − a d/h) g_n + d (1 − a) ġ_n + (2/h) λ = 0,
+  // divided by α; with g_{n+1} ≈ g_n + h G u it reads G u + D λ = −((1 + c₁) g_n + e) / h.
+  for (Eigen::Index i = 0; i < n_c; ++i) {
+    const double k = compliant_k_(i), d = compliant_d_(i), a = compliant_a_(i);
+    const double alpha = 0.5 * k + a * d / h;
+    // α = 0: no stiffness and a damper whose row moves nothing (a vanishing Jacobian): no force.
+    compliant_c1_(i) = alpha > 0.0 ? (0.5 * k - a * d / h) / alpha : 0.0;
+    compliant_e_(i) = alpha > 0.0 ? d * (1.0 - a) * gdot_start_(i) / alpha : 0.0;
+    first_kick_a_(i) = a;
+    ws.s_joint(n_j + i) = -((1.0 + compliant_c1_(i)) * g_start_(i) + compliant_e_(i)) / h;
+  }
   if (moved || predictor_h_ != h) history_ = 0;
   if (history_ >= 2) {
     total_orth_ = 2.0 * correction_orth_ - last_correction_orth_;
@@ -188,10 +275,11 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   ws.s_orth += total_orth_;
   ws.s_joint += total_joint_;
   ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.u, &ws_.mu);
+  if (n_c > 0) lambda_c_ = ws_.mu.tail(n_c);
 
   ws.rhs.setZero();
   int iterations = 0;
-  double residual = 0.0;  // max |Φ|
+  double residual = 0.0;  // max |Φ| over the constraint rows
   // The worst row in units of its floor, now and one and two iterations ago.
   double in_floors = 0.0, one_ago = 0.0, two_ago = 0.0;
   // Simplified Newton contracts the error by ρ per iteration (ρ grows with h |ω|, since the matrix
@@ -205,7 +293,16 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     ws.inputs.Bind(ws.x_trial, nullptr, t + h, &state->reference_positions);
     CalcOrthonormalityResiduals(ws.x_trial, ws.phi_orth);
     CalcJointResiduals(model, ws.inputs, ws.phi_joint);
-    residual = std::max(MaxAbs(ws.phi_orth), MaxAbs(ws.phi_joint));
+    // A compliant row's residual, in the units of g: g_{n+1} + c₁ g_n + h D λ; its floor adds
+    // the round-off of the last two terms.
+    for (Eigen::Index i = 0; i < n_c; ++i) {
+      g_end_(i) = ws.phi_joint(n_j + i);
+      const double carried = compliant_c1_(i) * g_start_(i) + compliant_e_(i);
+      const double force = h * compliant_D_(i) * lambda_c_(i);
+      ws.phi_joint(n_j + i) = g_end_(i) + carried + force;
+      ws.phi_floor(n_j + i) = floor_base_c_(i) + kEpsilon * (std::abs(carried) + std::abs(force));
+    }
+    residual = std::max(MaxAbs(ws.phi_orth), MaxAbs(ws.phi_joint.head(n_j)));
     two_ago = one_ago;
     one_ago = in_floors;
     in_floors = ResidualInFloors(&worst_row);
@@ -225,6 +322,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
         iterations + std::log(options_.newton_roundoff_factor / in_floors) / std::log(contraction) >
             options_.max_newton_iterations;
     if (iterations == options_.max_newton_iterations || hopeless || !std::isfinite(in_floors)) {
+      failure->kind = NewtonFailure::Kind::kNewton;
       failure->t = t;
       failure->iterations = iterations;
       failure->residual = residual;
@@ -234,6 +332,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
                            ? kOrthonormalityFloor
                            : ws.phi_floor(worst_row - ws.phi_orth.size());
       history_ = 0;  // the corrections summed so far belong to a step that is not taken
+      stats_.newton_iterations += iterations;
       return false;
     }
     ws.s_orth = (-1.0 / h) * ws.phi_orth;
@@ -242,26 +341,41 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     total_joint_ += ws.s_joint;
     ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.du, &ws_.mu);
     ws.u += ws.du;
+    if (n_c > 0) lambda_c_ += ws_.mu.tail(n_c);
     ++iterations;
   }
   stats_.newton_iterations += iterations;
 
   // Second half kick at x_{n+1}, projected onto the velocity constraints. Velocity-dependent
-  // forces (dampers) are evaluated at 2 u − ẋ_n = ẋ_{n+1} + O(h²), which keeps the step second
+  // explicit forces are evaluated at 2 u − ẋ_n = ẋ_{n+1} + O(h²), which keeps the step second
   // order without making the kick implicit.
+  start_x_ = state->x;
+  start_xdot_ = state->xdot;
+  start_t_ = t;
+  if (start_reference_.size() == state->reference_positions.size()) {
+    start_reference_ = state->reference_positions;
+  }
   state->x.swap(ws.x_trial);
   state->t = t + h;
   // No angle moves by π in one step that Newton converged on, so the new reference is unambiguous.
   if (model.num_joint_positions() > 0) UpdateReferencePositions(model, state);
   if (velocity_dependent_forces_) {
-    ws.du = state->xdot;  // ẋ_n
-    state->xdot = 2.0 * ws.u - ws.du;
+    state->xdot = 2.0 * ws.u - start_xdot_;
   } else {
     state->xdot = ws.u;
   }
-  FactorAt(*state);
+  try {
+    FactorAt(*state, h);
+  } catch (const NumericalError& e) {
+    RestoreStart(state);
+    failure->kind = NewtonFailure::Kind::kFactorization;
+    failure->t = t;
+    failure->element = e.element();
+    failure->message = e.what();
+    return false;
+  }
   ws.inputs.Bind(state->x, &state->xdot, state->t, &state->reference_positions);
-  CalcGeneralizedForces(model, *state, ws.f);
+  CalcGeneralizedForces(model, *state, ws.f, ForceSelection::kExplicitOnly);
   if (!velocity_dependent_forces_) {
     end_force_ = ws.f;
     end_force_t_ = state->t;
@@ -272,7 +386,34 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   ws.rhs.noalias() += (0.5 * h) * ws.f;
   ws.s_orth.setZero();
   ws.s_joint.setZero();
+  if (n_c > 0) {
+    // The second kick's row (rattle.h), with a and D now those at x_{n+1}:
+    // G ẋ_{n+1} + D λ₂ = (μ₁ + d (1 − a₀) ġ_n + d a₀ ḡ − d (1 − a) (2ḡ − ġ_n) + (h k/2) G u) / β,
+    // β = a d + h k/2, μ₁ = (2/h) λ₁ and a₀ the first kick's weight.
+    ws.kkt.MultiplyJointJacobian(ws.u, ws.phi_joint);
+    for (Eigen::Index i = 0; i < n_c; ++i) {
+      const double k = compliant_k_(i), d = compliant_d_(i), a = compliant_a_(i);
+      const double beta = a * d + 0.5 * h * k;
+      const double gbar = (g_end_(i) - g_start_(i)) / h;
+      const double first_kick_damper = first_kick_a_(i);
+      const double numerator = (2.0 / h) * lambda_c_(i) +
+                               d * ((1.0 - first_kick_damper) * gdot_start_(i) +
+                                    first_kick_damper * gbar) -
+                               d * (1.0 - a) * (2.0 * gbar - gdot_start_(i)) +
+                               0.5 * h * k * ws.phi_joint(n_j + i);
+      ws.s_joint(n_j + i) = beta > 0.0 ? numerator / beta : 0.0;
+    }
+  }
   ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &state->xdot, &ws_.mu);
+  if (!state->xdot.allFinite()) {
+    Eigen::Index first = 0;
+    while (first < state->xdot.size() && std::isfinite(state->xdot(first))) ++first;
+    failure->kind = NewtonFailure::Kind::kNotFinite;
+    failure->t = t;
+    failure->element = model.BodyLabel(BodyIndex(static_cast<int>(first / kBodyCoords)));
+    RestoreStart(state);
+    return false;
+  }
 
   last_correction_orth_.swap(correction_orth_);
   last_correction_joint_.swap(correction_joint_);
@@ -284,8 +425,12 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   stats_.numeric_factorizations = ws.kkt.num_factorizations() - factorizations_before_run_;
   stats_.max_position_residual = std::max(stats_.max_position_residual, residual);
   ws.kkt.MultiplyJointJacobian(state->xdot, ws.phi_joint);
+  if (n_c > 0) {
+    g_start_ = g_end_;
+    gdot_start_ = ws.phi_joint.tail(n_c);
+  }
   const double velocity_residual =
-      std::max(MaxAbs(ws.phi_joint), OrthonormalityVelocityResidual(*state));
+      std::max(MaxAbs(ws.phi_joint.head(n_j)), OrthonormalityVelocityResidual(*state));
   stats_.max_velocity_residual = std::max(stats_.max_velocity_residual, velocity_residual);
   if (options_.track_energy && stats_.energy_defined) {
     const double E = *TotalEnergy(model, *state);

@@ -41,9 +41,9 @@ void TangentKktSolver::EquilibrateAugmented() {
         }
       }
     }
-    for (int j = 0; j < model.num_joints(); ++j) {
-      const Joint& joint = model.joint(JointIndex(j));
-      const int off = body_rows + model.joint_row_offset(JointIndex(j));
+    for (int j = 0; j < structure_->num_groups; ++j) {
+      const Joint& joint = model.row_group(j);
+      const int off = body_rows + model.row_group_offset(j);
       const auto A = A_[static_cast<size_t>(j)];
       for (int k = 0; k < joint.num_bodies(); ++k) {
         const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
@@ -73,10 +73,10 @@ void TangentKktSolver::EquilibrateAugmented() {
     const auto e = scale_.segment<kTangentDim>(kTangentDim * b);
     M6_hat_[static_cast<size_t>(b)] = e.asDiagonal() * M6_[static_cast<size_t>(b)] * e.asDiagonal();
   }
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
     const auto f =
-        scale_.segment(body_rows + model.joint_row_offset(JointIndex(j)), joint.num_rows());
+        scale_.segment(body_rows + model.row_group_offset(j), joint.num_rows());
     auto A_hat = A_hat_[static_cast<size_t>(j)];
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
@@ -111,8 +111,8 @@ void TangentKktSolver::FillAugmented() {
   for (int b = 0; b < model.num_bodies(); ++b) {
     add_body_block(b, b, M6_hat_[static_cast<size_t>(b)]);
   }
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
     const auto A = A_hat_[static_cast<size_t>(j)];
     for (int k1 = 0; k1 < joint.num_bodies(); ++k1) {
       const BodyIndex b1 = joint.bodies()[static_cast<size_t>(k1)];
@@ -156,9 +156,9 @@ void TangentKktSolver::MultiplyAugmented(const Eigen::VectorXd& z, Eigen::Vector
     y->segment<kTangentDim>(kTangentDim * b).noalias() =
         M6_hat_[static_cast<size_t>(b)] * z.segment<kTangentDim>(kTangentDim * b);
   }
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    const int off = body_rows + model.joint_row_offset(JointIndex(j));
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
+    const int off = body_rows + model.row_group_offset(j);
     const auto A = A_hat_[static_cast<size_t>(j)];
     auto Az = mu_rhs_.head(joint.num_rows());
     Az.setZero();
@@ -194,10 +194,10 @@ void TangentKktSolver::SolveAugmented(Eigen::VectorXd* mu) {
         scale_.segment<kTangentDim>(kTangentDim * b).cwiseProduct(nu_[static_cast<size_t>(b)]);
   }
   z_rhs_.tail(structure_->num_rows) = scale_.tail(structure_->num_rows).cwiseProduct(sigma_);
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
     const auto sigma_hat =
-        z_rhs_.segment(body_rows + model.joint_row_offset(JointIndex(j)), joint.num_rows());
+        z_rhs_.segment(body_rows + model.row_group_offset(j), joint.num_rows());
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;

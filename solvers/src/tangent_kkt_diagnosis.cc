@@ -81,8 +81,7 @@ std::string TangentKktSolver::ElementOfRow(int row) const {
   if (row < body_rows) {
     return fmt::format("body '{}'", model.body(BodyIndex(row / kTangentDim)).name());
   }
-  const int j = structure_->row_joint[static_cast<size_t>(row - body_rows)];
-  return fmt::format("joint '{}'", model.joint(JointIndex(j)).name());
+  return model.RowGroupLabel(structure_->row_joint[static_cast<size_t>(row - body_rows)]);
 }
 
 // Names what makes the matrix singular: the owner of the row whose pivot failed (mapped back

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "orthodyn/core/model.h"
 #include "orthodyn/solvers/tangent_kkt_solver.h"
@@ -86,6 +87,19 @@ FactorStatus TangentKktSolver::FillSchur() {
   FactorStatus status;
   const int n = structure_->num_rows;
   const std::vector<int>& col_ptr = structure_->col_ptr;
+  const int n_joint = structure_->num_joint_rows;
+  for (int c = n_joint; c < n; ++c) {
+    const int i = c - n_joint;
+    double& diagonal = values[col_ptr[static_cast<size_t>(c)]];
+    const double h = compliant_h_;
+    const double z = h * compliant_d_(i) * diagonal;
+    const double a = z / (1.0 + z);
+    const double alpha = 0.5 * compliant_k_(i) + a * compliant_d_(i) / h;
+    compliant_weight_(i) = a;
+    // α = 0 only for a row with neither stiffness nor a damper that moves anything: no force.
+    compliance_(i) = alpha > 0.0 ? 2.0 / (h * h * alpha) : 1.0 / std::numeric_limits<double>::min();
+    diagonal += compliance_(i);
+  }
   double largest = 0.0;
   for (int c = 0; c < n; ++c) largest = std::max(largest, values[col_ptr[static_cast<size_t>(c)]]);
   for (int c = 0; c < n; ++c) {
@@ -118,9 +132,9 @@ void TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
     M6_llt_[static_cast<size_t>(b)].solveInPlace(nu_[static_cast<size_t>(b)]);
   }
   if (structure_->num_rows == 0) return;
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    const int off = model.joint_row_offset(JointIndex(j));
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
+    const int off = model.row_group_offset(j);
     auto rhs = mu_rhs_.segment(off, joint.num_rows());
     rhs = sigma_.segment(off, joint.num_rows());
     for (int k = 0; k < joint.num_bodies(); ++k) {
@@ -135,9 +149,9 @@ void TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
   CheckSolve(use_simplicial_ ? simplicial_.Solve(mu_rhs_.data(), mu->data())
                              : cholmod_.Solve(mu_rhs_.data(), mu->data()));
   mu->array() *= scale_.array();
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    const auto mu_j = mu->segment(model.joint_row_offset(JointIndex(j)), joint.num_rows());
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
+    const auto mu_j = mu->segment(model.row_group_offset(j), joint.num_rows());
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;

@@ -79,12 +79,12 @@ Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
 // joint, as Σ term(G_rc, v_c): G v, or |G| |v| for round-off bounds. Column by column over the
 // contiguous blocks: a joint has a handful of rows.
 template <typename Term>
-void MultiplyJointBlocks(const Model& model, const JointBlocks& G, const Eigen::VectorXd& v,
-                         Eigen::Ref<Eigen::VectorXd> out, Term term) {
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
+void MultiplyJointBlocks(const Model& model, int num_groups, const JointBlocks& G,
+                         const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out, Term term) {
+  for (int j = 0; j < num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
     const int m = joint.num_rows();
-    double* out_j = out.data() + model.joint_row_offset(JointIndex(j));
+    double* out_j = out.data() + model.row_group_offset(j);
     std::fill_n(out_j, m, 0.0);
     const auto G_j = G[static_cast<size_t>(j)];
     for (int k = 0; k < joint.num_bodies(); ++k) {
@@ -120,8 +120,8 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   normal_.assign(static_cast<size_t>(nb), Mat34::Zero());
   nu_.assign(static_cast<size_t>(nb), Vec6::Zero());
   residual_.assign(static_cast<size_t>(nb), Mat34::Zero());
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
     const int m = joint.num_rows();
     const int k = joint.num_bodies();
     G_.Add(m, kBodyCoords * k);
@@ -130,6 +130,9 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   }
   sigma_.setZero(structure_->num_rows);
   mu_rhs_.setZero(structure_->num_rows);
+  for (Eigen::VectorXd* v : {&compliant_k_, &compliant_d_, &compliant_weight_, &compliance_}) {
+    v->setZero(structure_->num_rows - structure_->num_joint_rows);
+  }
 
   if (structure_->use_augmented) {
     const auto& p = structure_->augmented;
@@ -173,6 +176,15 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   }
 }
 
+void TangentKktSolver::SetCompliantRows(double h, const Eigen::VectorXd& stiffness,
+                                        const Eigen::VectorXd& damping) {
+  ORTHODYN_DEMAND(stiffness.size() == compliance_.size() && damping.size() == compliance_.size());
+  ORTHODYN_DEMAND(h > 0.0);
+  compliant_h_ = h;
+  compliant_k_ = stiffness;
+  compliant_d_ = damping;
+}
+
 std::string TangentKktSolver::method() const {
   if (structure_->use_augmented) return "augmented quasi-definite LDLT (" + cholmod_.method() + ")";
   if (structure_->num_rows == 0) return "block-diagonal (no joint rows)";
@@ -211,8 +223,8 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
   t_ = t;
   if (structure_->num_rows == 0 && !structure_->use_augmented) return;  // nothing couples bodies
 
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
     const Eigen::Map<Eigen::MatrixXd> G = G_[static_cast<size_t>(j)];
     joint.CalcJacobian(inputs.input(j), G);
     for (int k = 0; k < joint.num_bodies(); ++k) {
@@ -281,9 +293,9 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
   }
 
   // Joint rows: A ν = σ = s − G · (normal part).
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    const int off = model.joint_row_offset(JointIndex(j));
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
+    const int off = model.row_group_offset(j);
     auto sigma = sigma_.segment(off, joint.num_rows());
     sigma = s_joint.segment(off, joint.num_rows());
     for (int k = 0; k < joint.num_bodies(); ++k) {
@@ -322,9 +334,9 @@ void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::Vect
         Eigen::Map<const Mat34>(u.data() + kBodyCoords * b) * model.body(BodyIndex(b)).N() -
         Eigen::Map<const Mat34>(r.data() + kBodyCoords * b);
   }
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const Joint& joint = model.joint(JointIndex(j));
-    const auto mu_j = mu.segment(model.joint_row_offset(JointIndex(j)), joint.num_rows());
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
+    const auto mu_j = mu.segment(model.row_group_offset(j), joint.num_rows());
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;
@@ -342,13 +354,13 @@ void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::Vect
 
 void TangentKktSolver::MultiplyAbsJointJacobian(const Eigen::VectorXd& v,
                                                 Eigen::Ref<Eigen::VectorXd> out) const {
-  MultiplyJointBlocks(*model_, G_, v, out,
+  MultiplyJointBlocks(*model_, structure_->num_groups, G_, v, out,
                       [](double g, double x) { return std::abs(g) * std::abs(x); });
 }
 
 void TangentKktSolver::MultiplyJointJacobian(const Eigen::VectorXd& v,
                                              Eigen::Ref<Eigen::VectorXd> out) const {
-  MultiplyJointBlocks(*model_, G_, v, out, [](double g, double x) { return g * x; });
+  MultiplyJointBlocks(*model_, structure_->num_groups, G_, v, out, [](double g, double x) { return g * x; });
 }
 
 }  // namespace orthodyn

@@ -11,9 +11,9 @@ namespace internal {
 
 SolverScratch::SolverScratch(const Model& model, std::shared_ptr<const KktStructure> structure,
                              SchurFactorization factorization)
-    : inputs(model), kkt(model, std::move(structure), factorization) {
+    : inputs(model, structure->num_groups), kkt(model, structure, factorization) {
   const Eigen::Index n = model.num_coordinates();
-  const Eigen::Index m = model.num_joint_rows();
+  const Eigen::Index m = structure->num_rows;
   const Eigen::Index n_orth = kOrthonormalityRows * model.num_bodies();
   f.setZero(n);
   rhs.setZero(n);
@@ -31,7 +31,8 @@ SolverScratch::SolverScratch(const Model& model, std::shared_ptr<const KktStruct
 }  // namespace internal
 
 Workspace::Workspace(const Model& model, WorkspaceOptions options)
-    : Workspace(model, MakeKktStructure(model), options) {}
+    : Workspace(model, MakeKktStructure(model, ReducedSolve::kAutomatic, options.compliant_rows),
+                options) {}
 
 Workspace::Workspace(const Model& model, std::shared_ptr<const KktStructure> structure,
                      WorkspaceOptions options)
@@ -40,7 +41,7 @@ Workspace::Workspace(const Model& model, std::shared_ptr<const KktStructure> str
       scratch_(std::make_unique<internal::SolverScratch>(model, std::move(structure),
                                                          options.schur_factorization)) {
   xddot.setZero(model.num_coordinates());
-  mu.setZero(model.num_joint_rows());
+  mu.setZero(scratch_->kkt.structure().num_rows);
   if (options_.compute_lambda) Lambda.assign(static_cast<size_t>(model.num_bodies()), Mat3::Zero());
 }
 

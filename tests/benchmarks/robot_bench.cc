@@ -49,7 +49,7 @@ void BM_RobotStep(benchmark::State& bench, const RobotCase& c) {
     }
   }
   Describe(robot, bench);
-  bench.counters["substeps"] = robot.stiffness().max_substeps;
+  bench.counters["rejected_steps"] = static_cast<double>(robot.stats().rejected_steps);
 }
 
 const bool registered = [] {

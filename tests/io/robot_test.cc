@@ -166,15 +166,19 @@ TEST(RobotSimulation, TwoSecondsUnderGravityStayOnTheManifold) {
     for (int step = 0; step < 2000; ++step) robot.Step(1e-3);
     const IntegratorStats& stats = robot.stats();
     const EnergyBalance& energy = robot.energy();
-    const StiffnessReport stiffness = robot.stiffness();
     EXPECT_NEAR(robot.time(), 2.0, 1e-12);
+    // URDF damping is a compliant row, stable at any step: a damped robot takes one RATTLE step
+    // per 1 ms step (the z1's gripper needed 4 explicit substeps). Rejections of conservative
+    // robots are Newton's (a fast light link), unrelated to dampers.
+    if (!energy.conservative) {
+      EXPECT_EQ(stats.steps, 2000) << name;
+      EXPECT_EQ(stats.rejected_steps, 0) << name;
+    }
     EXPECT_LE(stats.max_position_residual, 1e-9);
     EXPECT_LE(stats.max_velocity_residual, 1e-9);
     EXPECT_TRUE(std::isfinite(energy.max_drift));
     std::cout << "  " << name << ": t = " << robot.time() << " s, " << stats.steps
-              << " RATTLE steps (at most " << stiffness.max_substeps << " per 1 ms step"
-              << (stiffness.max_substeps > 1 ? ", for " + stiffness.element : std::string())
-              << "), max |Phi| = " << stats.max_position_residual
+              << " RATTLE steps, max |Phi| = " << stats.max_position_residual
               << ", max |G xdot| = " << stats.max_velocity_residual
               << ", energy drift = " << energy.max_drift << " J"
               << (energy.conservative

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 
 #include "orthodyn/core/types.h"
@@ -10,6 +11,17 @@ namespace orthodyn {
 
 class Model;
 struct State;
+class CompliantRows;
+
+/// How an element that can be written either way enters the equations of motion (DESIGN §4).
+enum class ForcePath {
+  /// As rows of the saddle-point system with a compliance (CompliantRows): stable at any step,
+  /// however stiff; the integrators that support it (RATTLE) solve for the force implicitly.
+  kCompliant,
+  /// As a force evaluated from the state: exact in forward dynamics, cheapest for soft elements,
+  /// but an explicit step is stable only while h·√(k/m) < 2 and h·d/m < 2.
+  kExplicit,
+};
 
 /// A force acting on the bodies, as the generalized force F = [Q | L] per body (3×4, defined by the
 /// virtual work tr(F δXᵀ); DESIGN §1), stacked like x. Only the elements a model has are evaluated.
@@ -34,6 +46,9 @@ class ORTHODYN_EXPORT ForceElement {
   virtual void CheckModel(const Model&) const {}
   /// V(x), meaningful when is_conservative().
   virtual double PotentialEnergy(const Model&, const State&) const { return 0.0; }
+  /// The element as compliant rows when it takes ForcePath::kCompliant, else null (the default:
+  /// most elements are only explicit). Called once by ModelBuilder::Build(), after CheckModel.
+  virtual std::unique_ptr<CompliantRows> MakeCompliantRows(const Model& model) const;
 
  private:
   std::string name_;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "orthodyn/core/body.h"
+#include "orthodyn/core/compliant_rows.h"
 #include "orthodyn/core/force_element.h"
 #include "orthodyn/core/joint.h"
 #include "orthodyn/core/types.h"
@@ -46,6 +47,29 @@ class ORTHODYN_EXPORT Model {
   /// First row of joint j among the joint rows.
   int joint_row_offset(JointIndex j) const { return row_offsets_[static_cast<size_t>(j.value())]; }
   const std::vector<std::unique_ptr<ForceElement>>& force_elements() const { return forces_; }
+  /// @name Compliant rows
+  /// Force elements on ForcePath::kCompliant become row groups of the saddle-point system after
+  /// the joints (DESIGN §4). Row group g < num_joints() is joint g; group num_joints() + i is
+  /// compliant group i, whose rows follow all joint rows. Solvers that take compliant rows (a
+  /// Workspace with WorkspaceOptions::compliant_rows) see every group; forward dynamics sees the
+  /// joints and evaluates those elements' forces explicitly, which is exact at one instant.
+  ///@{
+  int num_compliant_groups() const { return static_cast<int>(compliant_.size()); }
+  int num_compliant_rows() const { return num_compliant_rows_; }
+  const CompliantRows& compliant_group(int i) const { return *compliant_[static_cast<size_t>(i)]; }
+  const Joint& row_group(int g) const {
+    return g < num_joints() ? joint(JointIndex(g)) : compliant_group(g - num_joints());
+  }
+  /// First row of group g: joint_row_offset for a joint, num_joint_rows() + ... for the rest.
+  int row_group_offset(int g) const {
+    return g < num_joints() ? row_offsets_[static_cast<size_t>(g)]
+                            : compliant_offsets_[static_cast<size_t>(g - num_joints())];
+  }
+  /// "joint 'elbow'" or "force element 'damper'", for messages about a row group's rows.
+  std::string RowGroupLabel(int g) const;
+  /// True when force_elements()[i] takes the compliant path.
+  bool is_compliant_element(size_t i) const { return compliant_element_[i]; }
+  ///@}
   /// World gravity; zero when the model has none.
   const Vec3& gravity() const { return gravity_; }
   std::optional<BodyIndex> FindBody(std::string_view name) const;
@@ -68,6 +92,10 @@ class ORTHODYN_EXPORT Model {
   int num_joint_rows_ = 0;
   int num_joint_positions_ = 0;
   std::vector<std::unique_ptr<ForceElement>> forces_;
+  std::vector<std::unique_ptr<CompliantRows>> compliant_;
+  std::vector<int> compliant_offsets_;
+  std::vector<bool> compliant_element_;  // per force element
+  int num_compliant_rows_ = 0;
   Vec3 gravity_ = Vec3::Zero();
   std::vector<std::string> warnings_;
   // name → index, so that building a model of n bodies costs O(n), not O(n²) name comparisons

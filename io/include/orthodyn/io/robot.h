@@ -51,16 +51,6 @@ struct EnergyBalance {
   double max_drift = 0.0;  ///< largest |E − E₀ − W| after a step, J
 };
 
-/// Joint springs and dampers are explicit in RATTLE: a step is stable only while h d m⁻¹ and
-/// h √(k m⁻¹) stay below 2, where m⁻¹ is the coordinate's effective inverse inertia (M_q⁻¹)_jj. A
-/// light link with URDF damping can exceed that at 1 ms, so Robot::Step measures m⁻¹ at the start
-/// of each run and splits a step into substeps that keep both numbers at or below 1.
-struct StiffnessReport {
-  double rate = 0.0;     ///< the largest d m⁻¹ or √(k m⁻¹) at the start of the run, 1/s
-  std::string element;   ///< the spring-damper it belongs to ("" when there is none)
-  int max_substeps = 1;  ///< the most substeps one Step took in this run
-};
-
 /// A link frame's velocity: the angular velocity ω and the velocity v of the frame's origin, both
 /// in the axes VelocityFrame names (kWorldAxes: world-aligned, Pinocchio's LOCAL_WORLD_ALIGNED;
 /// kBodyAxes: the link's own axes, Pinocchio's LOCAL).
@@ -85,8 +75,9 @@ struct RobotOptions {
 /// and twist come with SetState and ForwardDynamics as BasePose / BaseTwist and are not part of q
 /// and v.
 ///
-/// Step() advances by RATTLE with τ held over the step, in substeps where joint dampers are too
-/// stiff for h (StiffnessReport); it allocates nothing. Accelerations,
+/// Step() advances by RATTLE with τ held over the step; URDF damping and joint springs are
+/// compliant rows of its system (ForcePath::kCompliant), stable at any step however light the
+/// link, so a step is one RATTLE step. It allocates nothing. Accelerations,
 /// reactions and link poses are computed on request at the current state.
 ///
 /// Joint-space queries (Pinocchio's crba, rnea, nonLinearEffects, computeGeneralizedGravity,
@@ -230,7 +221,6 @@ class ORTHODYN_EXPORT Robot {
   const State& state() const;
   const IntegratorStats& stats() const;
   const EnergyBalance& energy() const;
-  StiffnessReport stiffness() const;
 
  private:
   struct Impl;

@@ -10,9 +10,18 @@ class Model;
 struct State;
 class Workspace;
 
+/// Which force elements CalcGeneralizedForces evaluates.
+enum class ForceSelection {
+  kAll,
+  /// Leaves out the elements on the compliant path (Model::is_compliant_element), whose forces an
+  /// integrator with compliant rows solves for.
+  kExplicitOnly,
+};
+
 /// f = Σ vec(F) of the model's force elements at the state (12 nb).
 ORTHODYN_EXPORT void CalcGeneralizedForces(const Model& model, const State& state,
-                                           Eigen::Ref<Eigen::VectorXd> f);
+                                           Eigen::Ref<Eigen::VectorXd> f,
+                                           ForceSelection selection = ForceSelection::kAll);
 
 /// r = M v, i.e. vec(V N_b) per body: the generalized momentum of velocity v.
 ORTHODYN_EXPORT void MultiplyMassMatrix(const Model& model, const Eigen::VectorXd& v,

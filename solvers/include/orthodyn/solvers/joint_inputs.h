@@ -10,17 +10,20 @@ namespace orthodyn {
 
 class Model;
 
-/// The JointInput of every joint of a model, pointing into a given x and ẋ (the world's entries
-/// point at the constant [I | 0] and 0). Sized once; Bind() only rewrites pointers.
+/// The JointInput of every row group of a model (its joints, and with `num_groups` above
+/// num_joints() its compliant groups: Model::row_group), pointing into a given x and ẋ (the
+/// world's entries point at the constant [I | 0] and 0). Sized once; Bind() only rewrites pointers.
 class ORTHODYN_EXPORT JointInputs {
  public:
-  explicit JointInputs(const Model& model);
+  /// num_groups < 0: the joints.
+  explicit JointInputs(const Model& model, int num_groups = -1);
   /// @pre x (and xdot and reference_positions, unless null) outlive every use of input().
   /// reference_positions: State::reference_positions, so that joints read continuous angles
   /// (null or empty: angles in their charts).
   void Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, double t,
             const Eigen::VectorXd* reference_positions = nullptr);
   const JointInput& input(int joint) const { return inputs_[static_cast<size_t>(joint)]; }
+  int num_groups() const { return static_cast<int>(inputs_.size()); }
 
  private:
   const Model* model_;
@@ -29,7 +32,8 @@ class ORTHODYN_EXPORT JointInputs {
   std::vector<JointInput> inputs_;
 };
 
-/// Φ of every joint, stacked in joint-row order.
+/// Φ of every row group of `inputs` (the joints, then any compliant groups' g), stacked in row
+/// order.
 ORTHODYN_EXPORT void CalcJointResiduals(const Model& model, const JointInputs& inputs,
                                         Eigen::Ref<Eigen::VectorXd> phi);
 /// The orthonormality residual r_kᵀ r_l − δ_kl (k ≤ l, order 00 01 02 11 12 22) of every body.

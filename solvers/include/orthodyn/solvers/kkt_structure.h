@@ -54,11 +54,18 @@ struct ORTHODYN_EXPORT KktStructure {
   bool use_augmented = false;
   AugmentedPattern augmented;
 
-  int num_rows = 0;          ///< joint rows, the size of S
+  /// True when the compliant rows of the model's compliant force elements follow the joint rows
+  /// (MakeKktStructure with compliant rows, on the Schur path).
+  bool compliant_rows = false;
+  /// Row groups: the model's joints, then (with compliant rows) its compliant groups
+  /// (Model::row_group).
+  int num_groups = 0;
+  int num_joint_rows = 0;    ///< the joints' rows; compliant rows, if any, come after them
+  int num_rows = 0;          ///< all rows, the size of S
   std::vector<int> col_ptr;  ///< CSC, lower triangle, rows sorted
   std::vector<int> row_index;
   std::vector<Coupling> couplings;
-  std::vector<int> row_joint;  ///< joint that owns each row
+  std::vector<int> row_joint;  ///< row group that owns each row
   /// For each body, the (joint, slot) pairs that touch it.
   std::vector<std::vector<std::pair<int, int>>> body_joints;
 };
@@ -69,8 +76,10 @@ enum class ReducedSolve {
   kAugmented,  ///< always the augmented quasi-definite system (for tests and comparisons)
 };
 
-/// Builds the structure once per Model; an empty joint set gives an empty S.
+/// Builds the structure once per Model; an empty joint set gives an empty S. With compliant rows
+/// (for integrators that solve for the compliant elements' forces) those rows follow the joints'.
 ORTHODYN_EXPORT std::shared_ptr<const KktStructure> MakeKktStructure(
-    const Model& model, ReducedSolve method = ReducedSolve::kAutomatic);
+    const Model& model, ReducedSolve method = ReducedSolve::kAutomatic,
+    bool with_compliant_rows = false);
 
 }  // namespace orthodyn

@@ -61,6 +61,21 @@ struct RattleOptions {
 /// RATTLE on X (DESIGN §4): second order, symplectic, time-reversible; position and velocity
 /// constraints (orthonormality and joints) hold to solver tolerance after every step.
 ///
+/// Force elements on the compliant path (ForcePath::kCompliant: joint and point spring-dampers,
+/// URDF damping) are rows g(x) of the same system, solved for with the joint forces. Both half
+/// kicks apply the spring force −k (g_n + g_{n+1}) / 2 (the trapezoidal rule: second order, a
+/// linear spring's energy conserved, stable at any k). The damper force is
+/// −d ((1 − a) ġ_n + a ḡ) in the first kick and −d ((1 − a) (2ḡ − ġ_n) + a ġ_{n+1}) in the
+/// second, ḡ = (g_{n+1} − g_n) / h, with the implicit weight a = z / (1 + z), z = h d over the
+/// row's effective mass (TangentKktSolver::SetCompliantRows): a damper the step resolves
+/// (z ≪ 1, a = O(h)) is explicit to O(h³) and the step stays second order; one it does not
+/// (z ≫ 1) becomes implicit, as in Lacoursière's SPOOK, and damps instead of blowing up. The
+/// first kick's row, k/2 (g_n + g_{n+1}) + d ((1 − a) ġ_n + a ḡ) + (2/h) λ = 0, linearizes to
+/// G u + D λ = s with D = 2 / (h² α), α = k/2 + a d/h; the second kick adds
+/// −(h k/2) G (ẋ_{n+1} − u) = O(h²) to its spring force so that its row has the same D and one
+/// factorization per step still serves both. Linear analysis (m = 1): every eigenvalue of the
+/// step map lies in the closed unit disc for all h²k and h d.
+///
 /// One step: half kick and drift with the multipliers chosen by simplified Newton so that
 /// Φ(x_{n+1}) = 0 (the Newton matrix is the KKT matrix at x_n), then a half kick at x_{n+1}
 /// projected onto G(x_{n+1}) ẋ = 0. The factor at x_{n+1} serves that projection and the next
@@ -99,15 +114,22 @@ class ORTHODYN_EXPORT Rattle {
 
  private:
   struct NewtonFailure {
+    enum class Kind { kNewton, kFactorization, kNotFinite };
+    Kind kind = Kind::kNewton;
     double t = 0.0;
     int iterations = 0;
     double residual = 0.0, in_floors = 0.0, floor = 0.0;
     std::string element;
+    std::string message;  // kFactorization: the solver's message
   };
   void AdvanceBy(State* state, double h, const Eigen::VectorXd* extra_force, int halvings);
   /// One RATTLE step; false, with the state untouched, when Newton does not converge.
   bool TryStep(State* state, double h, const Eigen::VectorXd* extra_force, NewtonFailure* failure);
-  void FactorAt(const State& state);
+  void FactorAt(const State& state, double h);
+  /// The compliant rows' g at the state, into g_start_.
+  void EvalCompliantRows(const State& state);
+  /// Leaves the state as the step found it after a failure past the drift.
+  void RestoreStart(State* state);
   /// The worst row of the last Newton residual, in units of its round-off floor.
   double ResidualInFloors(int* worst_row) const;
   std::string ElementOfResidualRow(int row) const;
@@ -131,6 +153,20 @@ class ORTHODYN_EXPORT Rattle {
   // linear extrapolation 2 c_n − c_{n−1} (c_n alone after one step) and Newton only removes what
   // that misses. Valid for steps that continue from the state the last one ended in, at the same
   // h; `history_` counts such steps (0, 1, 2).
+  // Compliant rows: rows num_joint_rows_ .. of the solver's, one per compliant element row.
+  int num_joint_rows_ = 0, num_compliant_rows_ = 0;
+  Eigen::VectorXd compliant_k_, compliant_d_;  // per row
+  double compliance_h_ = 0.0;  // the h that the factor's compliant rows were formed for
+  // At the factored configuration: the damper weight a and D (TangentKktSolver).
+  Eigen::VectorXd compliant_a_, compliant_D_;
+  // This step's first-kick row in the units of g: g_{n+1} + c₁ g_n + e + h D λ = 0.
+  Eigen::VectorXd compliant_c1_, compliant_e_, first_kick_a_;
+  Eigen::VectorXd g_start_, gdot_start_;  // g(x_n), G(x_n) ẋ_n
+  Eigen::VectorXd g_end_, lambda_c_;      // g(x_{n+1}), the first kick's λ
+  Eigen::VectorXd floor_base_c_;                // ε (|G||x| + scale) of the compliant rows
+  // The step's start, to restore it when a step fails after the drift.
+  Eigen::VectorXd start_x_, start_xdot_, start_reference_;
+  double start_t_ = 0.0;
   Eigen::VectorXd correction_orth_, correction_joint_;            // c_n
   Eigen::VectorXd last_correction_orth_, last_correction_joint_;  // c_{n−1}
   Eigen::VectorXd total_orth_, total_joint_;                      // this step's, accumulating

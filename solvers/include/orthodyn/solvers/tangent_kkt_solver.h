@@ -64,6 +64,17 @@ class ORTHODYN_EXPORT TangentKktSolver {
   TangentKktSolver(const Model& model, std::shared_ptr<const KktStructure> structure,
                    SchurFactorization factorization = SchurFactorization::kAuto);
 
+  /// The compliant rows' stiffness k and damping d (structure().num_rows − num_joint_rows entries)
+  /// for steps of size h, from the next Factorize() on. Factorize then forms, per row, the
+  /// damper's implicit weight a = z / (1 + z), z = h d S_ii (S_ii the row's diagonal of
+  /// G M⁻¹ Gᵀ: h d over the row's effective mass; a = O(h) keeps a soft damper second order,
+  /// a → 1 makes a stiff one implicit), α = k/2 + a d/h and the diagonal D = 2 / (h² α) of the
+  /// rows G u + D λ = s, and factors S + diag(0, D) (rattle.h, DESIGN §4).
+  void SetCompliantRows(double h, const Eigen::VectorXd& stiffness, const Eigen::VectorXd& damping);
+  /// a and D of the compliant rows at the last Factorize().
+  const Eigen::VectorXd& compliant_weight() const { return compliant_weight_; }
+  const Eigen::VectorXd& compliance() const { return compliance_; }
+
   /// Evaluates the joint Jacobians at x (`inputs` bound to x) and factors S.
   /// @throws NumericalError at time t naming the joints or the body whose rows are dependent,
   ///   a body whose 6×6 tangent inertia cannot be factored, or CHOLMOD's failure status.
@@ -121,6 +132,9 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::vector<Vec6> nu_;                  // per body: tangent velocity
   mutable std::vector<Mat34> residual_;   // per body: M u − r − Gᵀμ, for RecoverLambda
   Eigen::VectorXd sigma_, mu_rhs_;        // joint rows
+  double compliant_h_ = 0.0;               // compliant rows: the step they are formed for,
+  Eigen::VectorXd compliant_k_, compliant_d_;  // their k and d,
+  Eigen::VectorXd compliant_weight_, compliance_;  // and a and D at the last Factorize
   Eigen::VectorXd scale_;                 // equilibration: S rows (Schur) or K rows (augmented)
   double t_ = 0.0;                        // time of the factored configuration, for messages
   // augmented path: (6 nb + joint rows)

@@ -24,6 +24,10 @@ struct WorkspaceOptions {
   bool compute_lambda = false;
   /// Which factorization serves the joint rows' Schur complement (tangent_kkt_solver.h).
   SchurFactorization schur_factorization = SchurFactorization::kAuto;
+  /// Append the compliant force elements' rows to the joint rows (Model::row_group), for an
+  /// integrator that solves for their forces (Rattle sets it when the model has such elements).
+  /// Forward dynamics evaluates those forces explicitly and needs no such rows.
+  bool compliant_rows = false;
 };
 
 /// Every buffer one simulation needs, sized from the Model at construction, which also runs the
@@ -45,7 +49,9 @@ class ORTHODYN_EXPORT Workspace {
 
   // Acceleration stage (forward dynamics) outputs.
   Eigen::VectorXd xddot;     ///< (12 nb) ẍ
-  Eigen::VectorXd mu;        ///< (joint rows) joint multipliers: joint force on the bodies = Gᵀμ
+  /// (joint rows, then any compliant rows) multipliers: the joint force on the bodies is Gᵀμ;
+  /// for an integrator, impulses over its last solve.
+  Eigen::VectorXd mu;
   std::vector<Mat3> Lambda;  ///< (nb) orthonormality multipliers, if options().compute_lambda
 
   /// How the joint-row system is solved ("Schur complement Cholesky (supernodal)", "augmented
