@@ -8,7 +8,9 @@ orthodyn_add_room(solvers DEPENDS joints SOURCES
   src/forward_dynamics.cc
   src/joint_inputs.cc
   src/joint_reactions.cc
+  src/integrator.cc
   src/kkt_structure.cc
+  src/make_integrator.cc
   src/rattle.cc
   src/tangent_kkt_augmented.cc
   src/tangent_kkt_diagnosis.cc

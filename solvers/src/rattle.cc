@@ -38,10 +38,19 @@ WorkspaceOptions WithCompliantRows(const Model& model, WorkspaceOptions options)
   options.compliant_rows = model.num_compliant_groups() > 0;
   return options;
 }
+
+IntegratorOptions StepPolicy(const RattleOptions& options) {
+  IntegratorOptions policy;
+  policy.max_step_halvings = options.max_step_halvings;
+  return policy;
+}
 }  // namespace
 
 Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions workspace_options)
-    : model_(&model), options_(options), ws_(model, WithCompliantRows(model, workspace_options)) {
+    : Integrator(model, StepPolicy(options)),
+      model_(&model),
+      options_(options),
+      ws_(model, WithCompliantRows(model, workspace_options)) {
   stats_.symbolic_analyses = ws_.num_symbolic_analyses();
   const KktStructure& structure = ws_.scratch().kkt.structure();
   const auto& elements = model.force_elements();
@@ -78,10 +87,9 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
 }
 
 void Rattle::Restart() {
-  stats_ = IntegratorStats{};
+  Integrator::Restart();
   stats_.symbolic_analyses = ws_.num_symbolic_analyses();
   factorizations_before_run_ = ws_.num_numeric_factorizations();
-  started_ = false;
   end_force_valid_ = false;
   history_ = 0;
   // A new run refactors at its first state even when that equals where the last run ended: the
@@ -156,64 +164,16 @@ std::string Rattle::ElementOfResidualRow(int row) const {
   return fmt::format("body '{}' (orthonormality of R)", model.body(BodyIndex(b)).name());
 }
 
-void Rattle::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
-  const Model& model = *model_;
-  internal::CheckStateSizes(model, *state, "Rattle::Step()");
-  internal::CheckExtraForceSize(model, extra_force, "Rattle::Step()");
-  if (!started_) {
-    CheckState(model, *state);
-    if (options_.track_energy) {
-      const std::optional<double> E = TotalEnergy(model, *state);
-      stats_.energy_defined = E.has_value();
-      stats_.initial_energy = E.value_or(0.0);
-    }
-    started_ = true;
+void Rattle::BeginRun(const State& state) {
+  if (options_.track_energy) {
+    const std::optional<double> E = TotalEnergy(*model_, state);
+    stats_.energy_defined = E.has_value();
+    stats_.initial_energy = E.value_or(0.0);
   }
-  if (!(h > 0.0) || !std::isfinite(h)) {
-    throw std::invalid_argument(
-        fmt::format("Rattle::Step(): step size must be positive, got {}", h));
-  }
-  AdvanceBy(state, h, extra_force, 0);
-}
-
-void Rattle::AdvanceBy(State* state, double h, const Eigen::VectorXd* extra_force, int halvings) {
-  NewtonFailure failure;
-  if (TryStep(state, h, extra_force, &failure)) return;
-  // The state is still the one at the start of the step. Simplified Newton contracts more slowly
-  // the farther the step turns the bodies (its matrix is the one at x_n), so two half steps
-  // converge where one did not; they are RATTLE steps too, and more accurate.
-  ++stats_.rejected_steps;
-  using Kind = NewtonFailure::Kind;
-  if (failure.kind == Kind::kNewton) ++stats_.rejected_newton;
-  if (failure.kind == Kind::kFactorization) ++stats_.rejected_factorization;
-  if (failure.kind == Kind::kNotFinite) ++stats_.rejected_not_finite;
-  if (halvings == options_.max_step_halvings) {
-    std::string what;
-    if (failure.kind == Kind::kNewton) {
-      what = fmt::format(
-          "Newton on the position constraints did not converge in {} iterations (max |Φ| = "
-          "{:.3g}; worst row at {}: {:.3g} times its round-off floor {:.3g}, tolerance {:g} "
-          "floors)",
-          failure.iterations, failure.residual, failure.element, failure.in_floors, failure.floor,
-          options_.newton_roundoff_factor);
-    } else if (failure.kind == Kind::kFactorization) {
-      what = fmt::format("the factorization at the end of the step failed: {}", failure.message);
-    } else {
-      what = fmt::format("the velocities at the end of the step are not finite (first at {})",
-                         failure.element);
-    }
-    throw NumericalError(
-        fmt::format("t = {:.6g}: RATTLE: {} at h = {:.3g}, the step halved {} times; the state is "
-                    "the last one reached",
-                    failure.t, what, h, halvings),
-        failure.t, failure.element, failure.iterations, failure.residual);
-  }
-  AdvanceBy(state, 0.5 * h, extra_force, halvings + 1);
-  AdvanceBy(state, 0.5 * h, extra_force, halvings + 1);
 }
 
 bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
-                     NewtonFailure* failure) {
+                     StepFailure* failure) {
   const Model& model = *model_;
   internal::SolverScratch& ws = ws_.scratch();
   const Eigen::Index n_c = num_compliant_rows_;
@@ -322,15 +282,20 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
         iterations + std::log(options_.newton_roundoff_factor / in_floors) / std::log(contraction) >
             options_.max_newton_iterations;
     if (iterations == options_.max_newton_iterations || hopeless || !std::isfinite(in_floors)) {
-      failure->kind = NewtonFailure::Kind::kNewton;
+      failure->kind = StepFailure::Kind::kNewton;
       failure->t = t;
       failure->iterations = iterations;
       failure->residual = residual;
-      failure->in_floors = in_floors;
       failure->element = ElementOfResidualRow(worst_row);
-      failure->floor = worst_row < ws.phi_orth.size()
-                           ? kOrthonormalityFloor
-                           : ws.phi_floor(worst_row - ws.phi_orth.size());
+      const double floor = worst_row < ws.phi_orth.size()
+                               ? kOrthonormalityFloor
+                               : ws.phi_floor(worst_row - ws.phi_orth.size());
+      failure->what = fmt::format(
+          "Newton on the position constraints did not converge in {} iterations (max |Φ| = "
+          "{:.3g}; worst row at {}: {:.3g} times its round-off floor {:.3g}, tolerance {:g} "
+          "floors)",
+          iterations, residual, failure->element, in_floors, floor,
+          options_.newton_roundoff_factor);
       history_ = 0;  // the corrections summed so far belong to a step that is not taken
       stats_.newton_iterations += iterations;
       return false;
@@ -368,10 +333,10 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     FactorAt(*state, h);
   } catch (const NumericalError& e) {
     RestoreStart(state);
-    failure->kind = NewtonFailure::Kind::kFactorization;
+    failure->kind = StepFailure::Kind::kFactorization;
     failure->t = t;
     failure->element = e.element();
-    failure->message = e.what();
+    failure->what = fmt::format("the factorization at the end of the step failed: {}", e.what());
     return false;
   }
   ws.inputs.Bind(state->x, &state->xdot, state->t, &state->reference_positions);
@@ -408,9 +373,12 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   if (!state->xdot.allFinite()) {
     Eigen::Index first = 0;
     while (first < state->xdot.size() && std::isfinite(state->xdot(first))) ++first;
-    failure->kind = NewtonFailure::Kind::kNotFinite;
+    failure->kind = StepFailure::Kind::kNotFinite;
     failure->t = t;
     failure->element = model.BodyLabel(BodyIndex(static_cast<int>(first / kBodyCoords)));
+    failure->what =
+        fmt::format("the velocities at the end of the step are not finite (first at {})",
+                    failure->element);
     RestoreStart(state);
     return false;
   }

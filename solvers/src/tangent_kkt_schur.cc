@@ -92,6 +92,10 @@ FactorStatus TangentKktSolver::FillSchur() {
     const int i = c - n_joint;
     double& diagonal = values[col_ptr[static_cast<size_t>(c)]];
     const double h = compliant_h_;
+    if (h == 0.0) {  // D given directly (SetCompliance)
+      diagonal += compliance_(i);
+      continue;
+    }
     const double z = h * compliant_d_(i) * diagonal;
     const double a = z / (1.0 + z);
     const double alpha = 0.5 * compliant_k_(i) + a * compliant_d_(i) / h;

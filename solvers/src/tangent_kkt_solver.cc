@@ -185,6 +185,13 @@ void TangentKktSolver::SetCompliantRows(double h, const Eigen::VectorXd& stiffne
   compliant_d_ = damping;
 }
 
+void TangentKktSolver::SetCompliance(const Eigen::VectorXd& D) {
+  ORTHODYN_DEMAND(D.size() == compliance_.size());
+  compliant_h_ = 0.0;
+  compliance_ = D;
+  compliant_weight_.setOnes();
+}
+
 std::string TangentKktSolver::method() const {
   if (structure_->use_augmented) return "augmented quasi-definite LDLT (" + cholmod_.method() + ")";
   if (structure_->num_rows == 0) return "block-diagonal (no joint rows)";

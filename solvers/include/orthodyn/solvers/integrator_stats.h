@@ -9,10 +9,14 @@ struct IntegratorStats {
   std::int64_t steps = 0;
   std::int64_t rejected_steps = 0;
   /// Why steps were rejected: Newton did not converge, a factorization failed, the result was
-  /// not finite (they add up to rejected_steps).
+  /// not finite, or (below) the error was too large; they add up to rejected_steps.
   std::int64_t rejected_newton = 0;
   std::int64_t rejected_factorization = 0;
   std::int64_t rejected_not_finite = 0;
+  /// Rejected by error control (the local error estimate above the tolerance).
+  std::int64_t rejected_error = 0;
+  double min_step = 0.0;  ///< the smallest step taken (0 before the first)
+  double max_step = 0.0;  ///< the largest step taken
   std::int64_t newton_iterations = 0;
   int symbolic_analyses = 0;  ///< CHOLMOD analyses: one per Workspace
   std::int64_t numeric_factorizations = 0;

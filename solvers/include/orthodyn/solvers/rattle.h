@@ -3,6 +3,7 @@
 #include <string>
 
 #include "orthodyn/export.h"
+#include "orthodyn/solvers/integrator.h"
 #include "orthodyn/solvers/integrator_stats.h"
 #include "orthodyn/solvers/workspace.h"
 
@@ -51,7 +52,8 @@ struct RattleOptions {
   double newton_stagnation_factor = 64.0;
   int max_newton_iterations = 50;
   /// A step whose Newton iteration does not converge is rejected (the state is left as it was)
-  /// and taken as two half steps, down to h / 2^max_step_halvings; only then Step throws.
+  /// and taken as two half steps, down to h / 2^max_step_halvings; only then Step throws
+  /// (IntegratorOptions::max_step_halvings, which this sets).
   int max_step_halvings = 6;
   /// Track the energy error every step (where energy is defined): an output, so computed only
   /// when asked (DESIGN §6), at one energy evaluation per step.
@@ -85,46 +87,32 @@ struct RattleOptions {
 ///   Rattle rattle(model);
 ///   for (int n = 0; n < 1000; ++n) rattle.Step(&state, 1e-3);
 /// @endcode
-class ORTHODYN_EXPORT Rattle {
+class ORTHODYN_EXPORT Rattle final : public Integrator {
  public:
+  /// Step() and Advance() are Integrator's: a step whose Newton iteration does not converge in
+  /// max_newton_iterations, whose end cannot be factored or whose velocities are not finite is
+  /// rejected and retried smaller (stats().rejected_steps and why). Its NumericalError names the
+  /// element with the largest residual, or the one whose pivot failed.
   explicit Rattle(const Model& model, RattleOptions options = {},
                   WorkspaceOptions workspace_options = {});
 
-  /// Advances `state` by h. `extra_force` (12 per body, generalized, e.g. joint efforts from
-  /// JointSpace::AddEffort) is held constant over the step.
-  ///
-  /// @throws StateError if x or ẋ does not have 12 entries per body (every step), or, on the first
-  ///   step of a run, if the state cannot be simulated (CheckState: rotations, finite numbers).
-  /// @throws std::invalid_argument for an extra force of the wrong size or a step h ≤ 0.
-  /// A step whose Newton iteration does not converge in max_newton_iterations is rejected and
-  /// retried as two half steps (counted in stats().rejected_steps), at most max_step_halvings
-  /// times over.
-  /// @throws NumericalError with the time, the iteration count, the residual and the element
-  ///   with the largest residual if Newton does not converge even at the smallest step, or if a
-  ///   factorization fails; the state is then the last one reached.
-  void Step(State* state, double h, const Eigen::VectorXd* extra_force = nullptr);
+  std::string_view name() const override { return "rattle"; }
+  int order() const override { return 2; }
+  const char* label() const override { return "RATTLE"; }
+  const char* step_caller() const override { return "Rattle::Step()"; }
 
   /// Starts a new run from whatever state the next Step gets: clears the stats and the initial
   /// energy, the predictor and the numeric factor (the next Step refactors), keeps the symbolic
   /// analysis.
-  void Restart();
+  void Restart() override;
 
-  const IntegratorStats& stats() const { return stats_; }
   Workspace& workspace() { return ws_; }
 
  private:
-  struct NewtonFailure {
-    enum class Kind { kNewton, kFactorization, kNotFinite };
-    Kind kind = Kind::kNewton;
-    double t = 0.0;
-    int iterations = 0;
-    double residual = 0.0, in_floors = 0.0, floor = 0.0;
-    std::string element;
-    std::string message;  // kFactorization: the solver's message
-  };
-  void AdvanceBy(State* state, double h, const Eigen::VectorXd* extra_force, int halvings);
-  /// One RATTLE step; false, with the state untouched, when Newton does not converge.
-  bool TryStep(State* state, double h, const Eigen::VectorXd* extra_force, NewtonFailure* failure);
+  void BeginRun(const State& state) override;
+  /// One RATTLE step; false, with the state untouched, when it fails.
+  bool TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
+               StepFailure* failure) override;
   void FactorAt(const State& state, double h);
   /// The compliant rows' g at the state, into g_start_.
   void EvalCompliantRows(const State& state);
@@ -137,8 +125,6 @@ class ORTHODYN_EXPORT Rattle {
   const Model* model_;
   RattleOptions options_;
   Workspace ws_;
-  IntegratorStats stats_;
-  bool started_ = false;
   std::int64_t factorizations_before_run_ = 0;  // the Workspace's count when the run began
   bool velocity_dependent_forces_ = false;
   // Without velocity-dependent elements the force at the end of a step is the force at the start

@@ -71,6 +71,10 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// a → 1 makes a stiff one implicit), α = k/2 + a d/h and the diagonal D = 2 / (h² α) of the
   /// rows G u + D λ = s, and factors S + diag(0, D) (rattle.h, DESIGN §4).
   void SetCompliantRows(double h, const Eigen::VectorXd& stiffness, const Eigen::VectorXd& damping);
+  /// The compliant rows' diagonal D itself (each > 0), from the next Factorize() on, for an
+  /// integrator that forms it (generalized-α: D = 1 / (k β' + d γ')); replaces
+  /// SetCompliantRows until that is called again.
+  void SetCompliance(const Eigen::VectorXd& D);
   /// a and D of the compliant rows at the last Factorize().
   const Eigen::VectorXd& compliant_weight() const { return compliant_weight_; }
   const Eigen::VectorXd& compliance() const { return compliance_; }
@@ -132,7 +136,7 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::vector<Vec6> nu_;                  // per body: tangent velocity
   mutable std::vector<Mat34> residual_;   // per body: M u − r − Gᵀμ, for RecoverLambda
   Eigen::VectorXd sigma_, mu_rhs_;        // joint rows
-  double compliant_h_ = 0.0;               // compliant rows: the step they are formed for,
+  double compliant_h_ = 0.0;  // compliant rows: the step they are formed for (0: D set directly),
   Eigen::VectorXd compliant_k_, compliant_d_;  // their k and d,
   Eigen::VectorXd compliant_weight_, compliance_;  // and a and D at the last Factorize
   Eigen::VectorXd scale_;                 // equilibration: S rows (Schur) or K rows (augmented)

@@ -1,0 +1,193 @@
+#include "orthodyn/solvers/integrator.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "check_sizes.h"
+#include "orthodyn/core/error.h"
+#include "orthodyn/core/model.h"
+#include "orthodyn/core/state.h"
+
+namespace orthodyn {
+namespace {
+
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+
+// The error controller's safety factor and bounds on the change of h per step (Hairer, Nørsett &
+// Wanner, Solving ODEs I, II.4): the usual values, which keep rejections rare without creeping.
+constexpr double kSafety = 0.9;
+constexpr double kMaxGrowth = 4.0;
+constexpr double kMaxShrink = 0.2;
+
+}  // namespace
+
+Integrator::Integrator(const Model& model, IntegratorOptions options)
+    : model_(&model), options_(options) {}
+
+Integrator::~Integrator() = default;
+
+void Integrator::Restart() {
+  stats_ = IntegratorStats{};
+  started_ = false;
+}
+
+void Integrator::BeginRun(const State&) {}
+
+void Integrator::CheckStep(const State& state, double h, const Eigen::VectorXd* extra_force) {
+  internal::CheckStateSizes(*model_, state, step_caller());
+  internal::CheckExtraForceSize(*model_, extra_force, step_caller());
+  if (!(h > 0.0) || !std::isfinite(h)) {
+    throw std::invalid_argument(
+        fmt::format("{}: step size must be positive and finite, got {}", step_caller(), h));
+  }
+  if (!started_) {
+    CheckState(*model_, state);
+    BeginRun(state);
+    started_ = true;
+  }
+}
+
+void Integrator::CountRejection(const StepFailure& failure) {
+  ++stats_.rejected_steps;
+  switch (failure.kind) {
+    case StepFailure::Kind::kNewton: ++stats_.rejected_newton; break;
+    case StepFailure::Kind::kFactorization: ++stats_.rejected_factorization; break;
+    case StepFailure::Kind::kNotFinite: ++stats_.rejected_not_finite; break;
+  }
+}
+
+void Integrator::ThrowBelowMinimum(const StepFailure& failure, double h, double h_min) const {
+  throw NumericalError(
+      fmt::format("t = {:.9g}: {}: {} at h = {:.3g}; a smaller step would be below h_min = {:.3g}; "
+                  "the state is the last one reached",
+                  failure.t, label(), failure.what, h, h_min),
+      failure.t, failure.element, failure.iterations, failure.residual);
+}
+
+void Integrator::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
+  CheckStep(*state, h, extra_force);
+  const double h_min = options_.h_min > 0.0
+                           ? options_.h_min
+                           : std::ldexp(h, -std::max(0, options_.max_step_halvings));
+  StepWithHalvings(state, h, extra_force, h_min);
+}
+
+void Integrator::StepWithHalvings(State* state, double h, const Eigen::VectorXd* extra_force,
+                                  double h_min) {
+  StepFailure failure;
+  if (TryStep(state, h, extra_force, &failure)) {
+    stats_.min_step = stats_.min_step == 0.0 ? h : std::min(stats_.min_step, h);
+    stats_.max_step = std::max(stats_.max_step, h);
+    return;
+  }
+  CountRejection(failure);
+  // Two halves converge where one step did not (Newton's matrix is the one at the start, and
+  // contracts faster the less the step turns the bodies); they are steps of the same method.
+  if (0.5 * h < h_min * (1.0 - 1e-12)) ThrowBelowMinimum(failure, h, h_min);
+  StepWithHalvings(state, 0.5 * h, extra_force, h_min);
+  StepWithHalvings(state, 0.5 * h, extra_force, h_min);
+}
+
+void Integrator::Advance(State* state, double t_end, double h,
+                         const Eigen::VectorXd* extra_force) {
+  CheckStep(*state, h, extra_force);
+  if (!(t_end >= state->t)) {
+    throw std::invalid_argument(fmt::format("{}: Advance() to t = {} from t = {}: t_end is behind",
+                                            label(), t_end, state->t));
+  }
+  // Round-off of t: a step shorter than this would not move it.
+  auto tiny = [&] { return 16.0 * kEpsilon * std::max(1.0, std::abs(state->t)); };
+  if (!(options_.rtol > 0.0)) {
+    while (t_end - state->t > tiny()) Step(state, std::min(h, t_end - state->t), extra_force);
+    return;
+  }
+  if (start_ == nullptr) {
+    start_ = std::make_unique<State>(*state);
+    big_ = std::make_unique<State>(*state);
+  }
+  const double h_min = options_.h_min > 0.0 ? options_.h_min : 0.0;
+  h = std::min(h, options_.h_max);
+  while (t_end - state->t > tiny()) {
+    const double remaining = t_end - state->t;
+    // Land on t_end without a sliver of a last step.
+    const double trial = h >= remaining ? remaining : std::min(h, 0.5 * remaining + 0.5 * h);
+    h = ControlledStep(state, trial, std::max(h_min, tiny()), extra_force);
+  }
+}
+
+double Integrator::ControlledStep(State* state, double h, double h_min,
+                                  const Eigen::VectorXd* extra_force) {
+  const Model& model = *model_;
+  const int p = order();
+  bool rejected_before = false;
+  for (;;) {
+    *start_ = *state;
+    *big_ = *state;
+    StepFailure failure;
+    const std::int64_t steps_before = stats_.steps;
+    const bool ok = TryStep(big_.get(), h, extra_force, &failure) &&
+                    TryStep(state, 0.5 * h, extra_force, &failure) &&
+                    TryStep(state, 0.5 * h, extra_force, &failure);
+    // A step-doubling attempt counts as one step of h/2 pair in stats: the single step is only
+    // the estimate.
+    if (!ok) {
+      *state = *start_;
+      stats_.steps = steps_before;
+      CountRejection(failure);
+      if (0.25 * h < h_min) ThrowBelowMinimum(failure, h, h_min);
+      h *= 0.25;
+      rejected_before = true;
+      continue;
+    }
+    stats_.steps = steps_before + 2;
+    // Richardson: the two half steps' error is (y_h − y_{h/2}) / (2^p − 1) to leading order.
+    const double richardson = 1.0 / (std::ldexp(1.0, p) - 1.0);
+    double err = 0.0;
+    Eigen::Index worst = 0;
+    auto measure = [&](const Eigen::VectorXd& fine, const Eigen::VectorXd& coarse,
+                       Eigen::Index offset) {
+      for (Eigen::Index i = 0; i < fine.size(); ++i) {
+        const double scale =
+            options_.atol + options_.rtol * std::max(std::abs(fine(i)), std::abs(coarse(i)));
+        const double e = richardson * std::abs(fine(i) - coarse(i)) / scale;
+        if (!(e <= err)) {
+          err = e;
+          worst = offset + i;
+        }
+      }
+    };
+    measure(state->x, big_->x, 0);
+    measure(state->xdot, big_->xdot, state->x.size());
+    if (err <= 1.0) {
+      stats_.min_step = stats_.min_step == 0.0 ? 0.5 * h : std::min(stats_.min_step, 0.5 * h);
+      stats_.max_step = std::max(stats_.max_step, 0.5 * h);
+      double factor = err > 0.0 ? kSafety * std::pow(err, -1.0 / (p + 1)) : kMaxGrowth;
+      factor = std::clamp(factor, kMaxShrink, rejected_before ? 1.0 : kMaxGrowth);
+      return std::min(h * factor, options_.h_max);
+    }
+    *state = *start_;
+    ++stats_.rejected_steps;
+    ++stats_.rejected_error;
+    const double factor = std::clamp(kSafety * std::pow(err, -1.0 / (p + 1)), kMaxShrink, 1.0);
+    if (h * factor < h_min) {
+      const int body = static_cast<int>((worst % state->x.size()) / kBodyCoords);
+      StepFailure too_large;
+      too_large.t = state->t;
+      too_large.element = model.BodyLabel(BodyIndex(body));
+      too_large.residual = err;
+      too_large.what = fmt::format(
+          "the local error estimate is {:.3g} times the tolerance (rtol {:g}, atol {:g}), worst "
+          "at {} ({})",
+          err, options_.rtol, options_.atol, too_large.element,
+          worst < state->x.size() ? "position" : "velocity");
+      ThrowBelowMinimum(too_large, h, h_min);
+    }
+    h *= factor;
+    rejected_before = true;
+  }
+}
+
+}  // namespace orthodyn
