@@ -22,7 +22,7 @@
 namespace orthodyn::cli {
 namespace {
 
-const std::vector<std::string> kIntegrators = {"rattle"};
+const std::vector<std::string> kIntegrators = IntegratorNames();
 
 constexpr double kMaxSteps = 1e12;
 
@@ -83,10 +83,16 @@ void PrintSummary(const SimulateArguments& args, const Robot& robot, const StepP
                                    : 0.0));
   line(fmt::format("factorizations: {}", stats.numeric_factorizations));
   line(fmt::format(
-      "rejected steps: {} (Newton did not converge {}, factorization failed {}, not finite {}; "
-      "each retried as two halves)",
+      "rejected steps: {} (Newton did not converge {}, factorization failed {}, not finite {}, "
+      "error above tolerance {})",
       stats.rejected_steps, stats.rejected_newton, stats.rejected_factorization,
-      stats.rejected_not_finite));
+      stats.rejected_not_finite, stats.rejected_error));
+  line(fmt::format("integrator: {}{}", args.integrator,
+                   args.rtol > 0.0
+                       ? fmt::format(" (error control: rtol {:g}, atol {:g})", args.rtol, args.atol)
+                       : std::string()));
+  line(fmt::format("integrator steps: {} (h from {:.3g} to {:.3g} s)", stats.steps,
+                   stats.min_step, stats.max_step));
   if (!args.out.empty()) line(fmt::format("trajectory: {}", args.out));
   std::cout << out << std::flush;
 }
@@ -120,6 +126,15 @@ StepPlan PlanSteps(double duration, double dt) {
   return plan;
 }
 
+RobotOptions SimulateRobotOptions(const SimulateArguments& args) {
+  RobotOptions options;
+  options.integrator = args.integrator;
+  options.step.rtol = args.rtol;
+  options.step.atol = args.atol;
+  options.step.h_min = args.h_min;
+  return options;
+}
+
 CLI::App* AddSimulateCommand(CLI::App* app, SimulateArguments* args) {
   CLI::App* command = app->add_subcommand(
       "simulate",
@@ -129,6 +144,13 @@ CLI::App* AddSimulateCommand(CLI::App* app, SimulateArguments* args) {
   command->add_option("--dt", args->dt, "step size in seconds (default 1e-3)");
   command->add_option("--integrator", args->integrator,
                       "integrator; available: " + JoinNames(kIntegrators) + " (default rattle)");
+  command->add_option("--rtol", args->rtol,
+                      "relative tolerance of error control (step doubling); 0, the default, "
+                      "takes steps of --dt");
+  command->add_option("--atol", args->atol, "absolute tolerance of error control (default 1e-8)");
+  command->add_option("--h-min", args->h_min,
+                      "smallest step before a failing run ends with an error (default: --dt "
+                      "halved 6 times; with --rtol, round-off of t)");
   args->q0_option =
       command->add_option("--q0", args->q0,
                           "initial joint positions in URDF order (movable joints, mimic followers "
@@ -155,6 +177,17 @@ int RunSimulate(const SimulateArguments& args) {
   // everything that can be wrong with the input is found before --out is opened
   CheckIntegrator(args);
   const StepPlan plan = PlanSteps(args.duration, args.dt);
+  auto nonnegative = [](double value, const char* flag) {
+    if (!(value >= 0.0) || !std::isfinite(value)) {
+      throw BadInput(fmt::format("{}: must be finite and >= 0, got {}", flag, value));
+    }
+  };
+  nonnegative(args.rtol, "--rtol");
+  nonnegative(args.atol, "--atol");
+  nonnegative(args.h_min, "--h-min");
+  if (args.rtol > 0.0 && args.atol <= 0.0) {
+    throw BadInput("--atol: must be positive with --rtol (coordinates that pass through 0)");
+  }
   const int runs = args.batch_option && args.batch_option->count() > 0
                        ? ParseCount(args.batch, "--batch", "runs")
                        : 1;
@@ -168,7 +201,7 @@ int RunSimulate(const SimulateArguments& args) {
         runs));
   }
   const BaseState base = ParseBaseState(args.robot);
-  Robot robot = LoadRobot(args.robot);
+  Robot robot = LoadRobot(args.robot, SimulateRobotOptions(args));
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(robot.num_positions());
   Eigen::VectorXd v0 = Eigen::VectorXd::Zero(robot.num_velocities());
   if (args.q0_option && args.q0_option->count() > 0) {

@@ -8,7 +8,8 @@
 
 namespace orthodyn::cli {
 
-/// `orthodyn simulate FILE [--duration S] [--dt H] [--integrator NAME] [--floating-base]
+/// `orthodyn simulate FILE [--duration S] [--dt H] [--integrator NAME] [--rtol R] [--atol A]
+/// [--h-min H] [--floating-base]
 /// [--q0 ...] [--v0 ...] [--base-pose ...] [--base-twist ...] [--out traj.csv] [--batch N
 /// [--threads T]]`
 struct SimulateArguments {
@@ -16,6 +17,8 @@ struct SimulateArguments {
   double duration = 1.0;
   double dt = 1e-3;
   std::string integrator = "rattle";
+  /// Error control (IntegratorOptions): off while rtol is 0; --h-min 0 means the default.
+  double rtol = 0.0, atol = 1e-8, h_min = 0.0;
   std::string q0, v0;  ///< not given: zero
   CLI::Option* q0_option = nullptr;
   CLI::Option* v0_option = nullptr;
@@ -37,6 +40,9 @@ struct StepPlan {
 /// @throws BadInput for a duration or dt that is not positive and finite, dt > duration, or more
 ///   than 10¹² steps.
 StepPlan PlanSteps(double duration, double dt);
+
+/// The integrator and step policy that --integrator, --rtol, --atol and --h-min ask for.
+RobotOptions SimulateRobotOptions(const SimulateArguments& args);
 
 /// Registers the subcommand on `app`; the arguments land in `args`.
 CLI::App* AddSimulateCommand(CLI::App* app, SimulateArguments* args);

@@ -50,8 +50,7 @@ BaseState ParseBaseState(const RobotArguments& args) {
   return base;
 }
 
-Robot LoadRobot(const RobotArguments& args) {
-  RobotOptions options;
+Robot LoadRobot(const RobotArguments& args, RobotOptions options) {
   options.urdf.floating_base = args.floating_base;
   options.rattle.track_energy = true;  // the simulate summary reports the energy balance
   Robot robot = Robot::FromUrdfFile(args.file, options);

@@ -40,10 +40,10 @@ struct BaseState {
 ///   malformed value.
 BaseState ParseBaseState(const RobotArguments& args);
 
-/// Loads the robot, with a free root when --floating-base is given.
+/// Loads the robot, with a free root when --floating-base is given, and `options`' integrator.
 /// @throws UrdfError as Robot::FromUrdfFile; BadInput if --base-pose or --base-twist is given
 ///   and the robot has no floating base after all (a massless root, a root named "world").
-Robot LoadRobot(const RobotArguments& args);
+Robot LoadRobot(const RobotArguments& args, RobotOptions options = {});
 
 /// "file: flag", the label of an option in messages, so that every message names the file.
 std::string FlagLabel(const RobotArguments& args, const char* flag);

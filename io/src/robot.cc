@@ -31,6 +31,15 @@ RattleOptions WithoutRattleEnergy(RattleOptions options) {
   return options;
 }
 
+// RATTLE with the robot's Newton options; another integrator with its defaults. Robot tracks the
+// energy balance itself (with the work of dampers and efforts), so the integrator does not.
+std::unique_ptr<Integrator> MakeRobotIntegrator(const Model& model, const RobotOptions& options) {
+  if (options.integrator == "rattle") {
+    return std::make_unique<Rattle>(model, WithoutRattleEnergy(options.rattle));
+  }
+  return MakeIntegrator(options.integrator, model);
+}
+
 std::optional<BodyIndex> BaseBody(const UrdfModel& urdf) {
   if (urdf.free_bodies.empty()) return std::nullopt;
   if (urdf.free_bodies.size() > 1) {
@@ -57,17 +66,21 @@ Vec3 AngularAcceleration(const Mat3& R, const Mat3& Rdot, const Mat3& Rddot) {
 }  // namespace
 
 struct Robot::Impl {
-  Impl(UrdfModel loaded, const RattleOptions& rattle_options)
+  Impl(UrdfModel loaded, const RobotOptions& options)
       : urdf(std::move(loaded)),
         base(BaseBody(urdf)),
         space(urdf.model, JointSpaceOptions{true}),
         maps(space),
         map(urdf, space),
-        rattle(urdf.model, WithoutRattleEnergy(rattle_options)),
+        integrator(MakeRobotIntegrator(urdf.model, options)),
         dynamics(urdf.model),
         state(urdf.model),
         scratch(urdf.model) {
-    track_energy = rattle_options.track_energy;
+    IntegratorOptions step = options.step;
+    if (options.integrator == "rattle") step.max_step_halvings = options.rattle.max_step_halvings;
+    integrator->set_options(step);
+    controlled = step.rtol > 0.0;
+    track_energy = options.rattle.track_energy;
     const int nc = urdf.model.num_coordinates();
     extra_force = Eigen::VectorXd::Zero(nc);
     nonconservative_force = Eigen::VectorXd::Zero(nc);
@@ -290,7 +303,7 @@ struct Robot::Impl {
   void StartRun(double t) {
     state.t = t;
     StateChanged();
-    rattle.Restart();
+    integrator->Restart();
     has_effort = false;
     tau_space.setZero();
     energy = EnergyBalance{};
@@ -315,7 +328,11 @@ struct Robot::Impl {
     // The trapezoidal rule for W needs the power at both ends under this step's efforts; the
     // efforts' force at x_n is extra_force itself.
     const double power_before = element_power + extra_force.dot(state.xdot);
-    rattle.Step(&state, h, has_effort ? &extra_force : nullptr);
+    if (controlled) {
+      integrator->Advance(&state, state.t + h, h, has_effort ? &extra_force : nullptr);
+    } else {
+      integrator->Step(&state, h, has_effort ? &extra_force : nullptr);
+    }
     dynamics_current = false;
     if (!track_energy) return;
     element_power = ElementPower();
@@ -370,7 +387,8 @@ struct Robot::Impl {
   JointSpace space;
   JointVelocityMaps maps;  // at the state of the last CalcDynamics
   UrdfJointMap map;
-  Rattle rattle;
+  std::unique_ptr<Integrator> integrator;
+  bool controlled = false;  // error control: each Step(h) is an Advance over h
   // Forward dynamics on request (q̈, reactions) has its own factor, so that asking for it never
   // disturbs the factor RATTLE reuses in its next step.
   Workspace dynamics;
@@ -410,11 +428,22 @@ Robot Robot::FromUrdfFile(const std::filesystem::path& path, const RobotOptions&
 
 Robot Robot::FromUrdfFile(const std::filesystem::path& path, const JointRegistry& registry,
                           const RobotOptions& options) {
-  return Robot(LoadUrdfFile(path, registry, options.urdf), options.rattle);
+  return Robot(LoadUrdfFile(path, registry, options.urdf), options);
 }
 
+namespace {
+RobotOptions WithRattle(RattleOptions rattle) {
+  RobotOptions options;
+  options.rattle = rattle;
+  return options;
+}
+}  // namespace
+
 Robot::Robot(UrdfModel urdf, RattleOptions rattle_options)
-    : impl_(std::make_unique<Impl>(std::move(urdf), rattle_options)) {
+    : Robot(std::move(urdf), WithRattle(rattle_options)) {}
+
+Robot::Robot(UrdfModel urdf, const RobotOptions& options)
+    : impl_(std::make_unique<Impl>(std::move(urdf), options)) {
   impl_->Place(Eigen::VectorXd::Zero(num_positions()), Eigen::VectorXd::Zero(num_velocities()),
                &impl_->state);
   impl_->StartRun(0.0);
@@ -695,7 +724,7 @@ void Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
 }
 
 const State& Robot::state() const { return impl_->state; }
-const IntegratorStats& Robot::stats() const { return impl_->rattle.stats(); }
+const IntegratorStats& Robot::stats() const { return impl_->integrator->stats(); }
 const EnergyBalance& Robot::energy() const { return impl_->energy; }
 
 }  // namespace orthodyn

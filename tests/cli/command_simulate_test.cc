@@ -172,5 +172,32 @@ TEST(CliSimulate, NumericalFailureExitsWith3AndKeepsTheRows) {
   std::filesystem::remove(out);
 }
 
+
+// With --rtol the step follows the error estimate inside each --dt interval; the summary says so
+// and reports the range of h and the rejections by cause.
+TEST(CliSimulate, ErrorControlIsSelectedByRtolAndReported) {
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
+  const Result r = RunCli({"simulate", (kRobots / "ur5_robot.urdf").string(), "--duration", "0.1",
+                           "--dt", "0.01", "--integrator", "rattle", "--rtol", "1e-6", "--atol",
+                           "1e-9", "--h-min", "1e-9"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\nintegrator: rattle (error control: rtol 1e-06, atol 1e-09)\n"));
+  EXPECT_THAT(r.out, HasSubstr("\nintegrator steps: "));
+  EXPECT_THAT(r.out, HasSubstr("error above tolerance "));
+  EXPECT_THAT(r.out, HasSubstr("\nsteps: 10\n"));
+}
+
+TEST(CliSimulate, ANegativeToleranceIsBadInput) {
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
+  const Result r =
+      RunCli({"simulate", (kRobots / "ur5_robot.urdf").string(), "--rtol", "-1"});
+  EXPECT_NE(r.status, 0);
+  EXPECT_THAT(r.err, HasSubstr("--rtol: must be finite and >= 0, got -1"));
+  const Result unknown =
+      RunCli({"simulate", (kRobots / "ur5_robot.urdf").string(), "--integrator", "euler"});
+  EXPECT_NE(unknown.status, 0);
+  EXPECT_THAT(unknown.err, HasSubstr("unknown integrator 'euler'"));
+}
+
 }  // namespace
 }  // namespace orthodyn::cli::testing

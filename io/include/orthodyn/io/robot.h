@@ -13,6 +13,7 @@
 #include "orthodyn/io/urdf_loader.h"
 #include "orthodyn/solvers/integrator_stats.h"
 #include "orthodyn/solvers/joint_reactions.h"
+#include "orthodyn/solvers/integrator.h"
 #include "orthodyn/solvers/rattle.h"
 
 namespace orthodyn {
@@ -64,7 +65,12 @@ using Jacobian6 = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
 struct RobotOptions {
   UrdfOptions urdf;
+  /// The integrator, by name (IntegratorNames(): "rattle", ...); `rattle` configures RATTLE's
+  /// Newton iteration, `step` every integrator's step policy (with step.rtol > 0 each Step(h)
+  /// is an error-controlled Advance over h).
+  std::string integrator = "rattle";
   RattleOptions rattle;
+  IntegratorOptions step;
 };
 
 /// A URDF robot in joint space (DESIGN §7): q, v, τ and q̈ in the order of the URDF's movable joints
@@ -122,6 +128,9 @@ class ORTHODYN_EXPORT Robot {
                             const RobotOptions& options = {});
   /// Takes over a loaded robot. The state is q = 0, v = 0 (base at the identity, at rest).
   explicit Robot(UrdfModel urdf, RattleOptions rattle_options = {});
+  /// The same with the integrator and step policy of `options` (options.urdf is not used).
+  /// @throws std::invalid_argument for an unknown integrator name.
+  Robot(UrdfModel urdf, const RobotOptions& options);
 
   Robot(Robot&&) noexcept;
   Robot& operator=(Robot&&) noexcept;
@@ -145,8 +154,10 @@ class ORTHODYN_EXPORT Robot {
   void SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const BasePose& base,
                 const BaseTwist& base_twist, double t = 0.0);
 
-  /// Advances by h with joint efforts τ (URDF order) held constant over the step.
-  /// @throws std::invalid_argument for a τ of the wrong size; NumericalError as Rattle::Step.
+  /// Advances by h with joint efforts τ (URDF order) held constant over the step: one step of
+  /// the integrator, or with error control (RobotOptions::step.rtol > 0) as many as its
+  /// tolerance needs.
+  /// @throws std::invalid_argument for a τ of the wrong size; NumericalError as Integrator::Step.
   void Step(double h, const Eigen::VectorXd& tau);
   /// Advances by h without efforts (τ = 0).
   void Step(double h);
