@@ -20,8 +20,9 @@ namespace {
 
 class Converter {
  public:
-  Converter(UrdfTree* tree, const UrdfDocument& doc, const JointRegistry& registry, UrdfInfo* info)
-      : tree_(*tree), doc_(doc), registry_(registry), info_(info) {}
+  Converter(UrdfTree* tree, const UrdfDocument& doc, const JointRegistry& registry,
+            ForcePath damping, UrdfInfo* info)
+      : tree_(*tree), doc_(doc), registry_(registry), damping_(damping), info_(info) {}
 
   void Run(ModelBuilder* builder) {
     AddBodies(builder);
@@ -201,7 +202,7 @@ class Converter {
         if (joint.dynamics && joint.dynamics->damping > 0.0 && nv > 0) {
           builder->AddForceElement(std::make_unique<JointSpringDamper>(
               j.name + ".damping", j.model_joint, 0.0, joint.dynamics->damping,
-              Eigen::VectorXd::Zero(nv)));
+              Eigen::VectorXd::Zero(nv), damping_));
         }
       } catch (const UrdfError&) {
         throw;
@@ -308,6 +309,7 @@ class Converter {
   UrdfTree& tree_;
   const UrdfDocument& doc_;
   const JointRegistry& registry_;
+  ForcePath damping_;
   UrdfInfo* info_;
   std::set<std::string> followers_;
 };
@@ -315,8 +317,8 @@ class Converter {
 }  // namespace
 
 void AddUrdfTree(UrdfTree* tree, const UrdfDocument& doc, const JointRegistry& registry,
-                 UrdfInfo* info, ModelBuilder* builder) {
-  Converter(tree, doc, registry, info).Run(builder);
+                 ForcePath damping, UrdfInfo* info, ModelBuilder* builder) {
+  Converter(tree, doc, registry, damping, info).Run(builder);
 }
 
 }  // namespace orthodyn::internal

@@ -21,6 +21,6 @@ namespace orthodyn::internal {
 /// @throws UrdfError naming the link or joint at its line: a body that is not physical after
 ///   merging, a joint the registry or the builder refuses, a bad <mimic>.
 void AddUrdfTree(UrdfTree* tree, const UrdfDocument& doc, const JointRegistry& registry,
-                 UrdfInfo* info, ModelBuilder* builder);
+                 ForcePath damping, UrdfInfo* info, ModelBuilder* builder);
 
 }  // namespace orthodyn::internal

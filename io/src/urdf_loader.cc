@@ -68,7 +68,7 @@ UrdfInfo AddUrdfString(const std::string& xml, const JointRegistry& registry,
   const internal::UnlinkOnExit unlink{urdf.get()};
   info.robot_name = urdf->getName();
   internal::UrdfTree tree = internal::BuildUrdfTree(*urdf, doc, options, &info);
-  internal::AddUrdfTree(&tree, doc, registry, &info, builder);
+  internal::AddUrdfTree(&tree, doc, registry, options.damping, &info, builder);
   return info;
 }
 

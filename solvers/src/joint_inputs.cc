@@ -46,7 +46,12 @@ void JointInputs::Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, do
 
 void CalcJointResiduals(const Model& model, const JointInputs& inputs,
                         Eigen::Ref<Eigen::VectorXd> phi) {
-  for (int j = 0; j < inputs.num_groups(); ++j) {
+  CalcRowGroupResiduals(model, inputs, 0, inputs.num_groups(), phi);
+}
+
+void CalcRowGroupResiduals(const Model& model, const JointInputs& inputs, int first_group,
+                           int end_group, Eigen::Ref<Eigen::VectorXd> phi) {
+  for (int j = first_group; j < end_group; ++j) {
     const Joint& joint = model.row_group(j);
     joint.CalcResidual(inputs.input(j), phi.segment(model.row_group_offset(j), joint.num_rows()));
   }

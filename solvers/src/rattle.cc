@@ -62,9 +62,10 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
   if (!velocity_dependent_forces_) end_force_.setZero(model.num_coordinates());
   num_joint_rows_ = structure.num_joint_rows;
   num_compliant_rows_ = structure.num_rows - structure.num_joint_rows;
+  n_c_groups_ = structure.num_groups - model.num_joints();
   for (Eigen::VectorXd* v :
        {&compliant_k_, &compliant_d_, &compliant_a_, &compliant_D_, &compliant_c1_, &compliant_e_,
-        &first_kick_a_, &g_start_, &gdot_start_, &g_end_, &lambda_c_, &floor_base_c_}) {
+        &first_kick_a_, &g_start_, &gdot_start_, &g_end_, &lambda_c_, &floor_base_c_, &bias_c_}) {
     v->setZero(num_compliant_rows_);
   }
   for (int i = 0; i < (structure.compliant_rows ? model.num_compliant_groups() : 0); ++i) {
@@ -208,10 +209,17 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   MultiplyMassMatrix(model, state->xdot, ws.rhs);
   ws.rhs.noalias() += (0.5 * h) * ws.f;
   internal::CalcGamma(model, *state, &ws);
+  // g̈ = G ẍ − γ: the compliant rows' curvature term, for their second-order estimate of g_{n+1}.
+  if (n_c > 0) bias_c_ = -ws.s_joint.tail(n_c);
   ws.s_orth *= 0.5 * h;
   ws.s_joint *= 0.5 * h;
   // Compliant rows (rattle.h): α g_{n+1} + (k/2 − a d/h) g_n + d (1 − a) ġ_n + (2/h) λ = 0,
-  // divided by α; with g_{n+1} ≈ g_n + h G u it reads G u + D λ = −((1 + c₁) g_n + e) / h.
+  // divided by α, with g_{n+1} = g_n + h G u + h²/2 (V̇ẋ)_n: G u + D λ = −((1 + c₁) g_n + e +
+  // h²/2 (V̇ẋ)_n) / h. That estimate of g_{n+1} is exact to O(h³) and linear in u, so these rows
+  // hold exactly after the first solve and every Newton correction keeps them (their residual
+  // is not re-evaluated: g read from the bodies would see the hard rows' corrections off the
+  // manifold, where G, the velocity map, is not g's gradient); g is read from the bodies once per
+  // step, at x_{n+1}, for the next step.
   for (Eigen::Index i = 0; i < n_c; ++i) {
     const double k = compliant_k_(i), d = compliant_d_(i), a = compliant_a_(i);
     const double alpha = 0.5 * k + a * d / h;
@@ -219,7 +227,8 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     compliant_c1_(i) = alpha > 0.0 ? (0.5 * k - a * d / h) / alpha : 0.0;
     compliant_e_(i) = alpha > 0.0 ? d * (1.0 - a) * gdot_start_(i) / alpha : 0.0;
     first_kick_a_(i) = a;
-    ws.s_joint(n_j + i) = -((1.0 + compliant_c1_(i)) * g_start_(i) + compliant_e_(i)) / h;
+    ws.s_joint(n_j + i) =
+        -((1.0 + compliant_c1_(i)) * g_start_(i) + compliant_e_(i) + 0.5 * h * h * bias_c_(i)) / h;
   }
   if (moved || predictor_h_ != h) history_ = 0;
   if (history_ >= 2) {
@@ -252,15 +261,18 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     ws.x_trial.noalias() += h * ws.u;
     ws.inputs.Bind(ws.x_trial, nullptr, t + h, &state->reference_positions);
     CalcOrthonormalityResiduals(ws.x_trial, ws.phi_orth);
-    CalcJointResiduals(model, ws.inputs, ws.phi_joint);
-    // A compliant row's residual, in the units of g: g_{n+1} + c₁ g_n + h D λ; its floor adds
-    // the round-off of the last two terms.
+    CalcRowGroupResiduals(model, ws.inputs, 0, model.num_joints(), ws.phi_joint);
+    // A compliant row's residual, in the units of g: g_{n+1} + c₁ g_n + e + h D λ with the
+    // estimate g_{n+1} above; its floor adds the round-off of the last terms.
+    if (n_c > 0) ws.kkt.MultiplyCompliantJacobian(ws.u, g_end_);
     for (Eigen::Index i = 0; i < n_c; ++i) {
-      g_end_(i) = ws.phi_joint(n_j + i);
+      g_end_(i) = g_start_(i) + h * g_end_(i) + 0.5 * h * h * bias_c_(i);
       const double carried = compliant_c1_(i) * g_start_(i) + compliant_e_(i);
       const double force = h * compliant_D_(i) * lambda_c_(i);
       ws.phi_joint(n_j + i) = g_end_(i) + carried + force;
-      ws.phi_floor(n_j + i) = floor_base_c_(i) + kEpsilon * (std::abs(carried) + std::abs(force));
+      ws.phi_floor(n_j + i) =
+          floor_base_c_(i) + kEpsilon * (std::abs(g_start_(i)) + std::abs(carried) +
+                                         std::abs(force) + std::abs(h * h * bias_c_(i)));
     }
     residual = std::max(MaxAbs(ws.phi_orth), MaxAbs(ws.phi_joint.head(n_j)));
     two_ago = one_ago;
@@ -355,7 +367,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     // The second kick's row (rattle.h), with a and D now those at x_{n+1}:
     // G ẋ_{n+1} + D λ₂ = (μ₁ + d (1 − a₀) ġ_n + d a₀ ḡ − d (1 − a) (2ḡ − ġ_n) + (h k/2) G u) / β,
     // β = a d + h k/2, μ₁ = (2/h) λ₁ and a₀ the first kick's weight.
-    ws.kkt.MultiplyJointJacobian(ws.u, ws.phi_joint);
+    ws.kkt.MultiplyCompliantJacobian(ws.u, ws.phi_joint.tail(n_c));
     for (Eigen::Index i = 0; i < n_c; ++i) {
       const double k = compliant_k_(i), d = compliant_d_(i), a = compliant_a_(i);
       const double beta = a * d + 0.5 * h * k;
@@ -393,12 +405,16 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   stats_.numeric_factorizations = ws.kkt.num_factorizations() - factorizations_before_run_;
   stats_.max_position_residual = std::max(stats_.max_position_residual, residual);
   ws.kkt.MultiplyJointJacobian(state->xdot, ws.phi_joint);
-  if (n_c > 0) {
-    g_start_ = g_end_;
-    gdot_start_ = ws.phi_joint.tail(n_c);
-  }
   const double velocity_residual =
       std::max(MaxAbs(ws.phi_joint.head(n_j)), OrthonormalityVelocityResidual(*state));
+  if (n_c > 0) {
+    // The next step starts from g read from the bodies at x_{n+1} (the factor is there).
+    ws.inputs.Bind(state->x, nullptr, state->t, &state->reference_positions);
+    CalcRowGroupResiduals(model, ws.inputs, model.num_joints(), model.num_joints() + n_c_groups_,
+                          ws.phi_joint);
+    g_start_ = ws.phi_joint.tail(n_c);
+    ws.kkt.MultiplyCompliantJacobian(state->xdot, gdot_start_);
+  }
   stats_.max_velocity_residual = std::max(stats_.max_velocity_residual, velocity_residual);
   if (options_.track_energy && stats_.energy_defined) {
     const double E = *TotalEnergy(model, *state);

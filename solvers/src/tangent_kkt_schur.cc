@@ -80,6 +80,12 @@ FactorStatus TangentKktSolver::FillSchur() {
       ScatterBlockProduct<3, 5>(a, y, y_stride, diagonal, col_start, values);
     } else if (m_r == 6 && m_c == 6) {
       ScatterBlockProduct<6, 6>(a, y, y_stride, diagonal, col_start, values);
+    } else if (m_r == 1 && m_c == 5) {  // a compliant joint-coordinate row and a revolute
+      ScatterBlockProduct<1, 5>(a, y, y_stride, diagonal, col_start, values);
+    } else if (m_r == 5 && m_c == 1) {
+      ScatterBlockProduct<5, 1>(a, y, y_stride, diagonal, col_start, values);
+    } else if (m_r == 1 && m_c == 1) {
+      ScatterBlockProduct<1, 1>(a, y, y_stride, diagonal, col_start, values);
     } else {
       ScatterBlockProductAnySize(a, y, y_stride, diagonal, col_start, values, m_r, m_c);
     }

@@ -78,13 +78,15 @@ Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
 // out = (block product of each joint's Jacobian blocks with its bodies' entries of v), joint by
 // joint, as Σ term(G_rc, v_c): G v, or |G| |v| for round-off bounds. Column by column over the
 // contiguous blocks: a joint has a handful of rows.
+// Groups [first_group, end_group); out is indexed from the first group's first row.
 template <typename Term>
-void MultiplyJointBlocks(const Model& model, int num_groups, const JointBlocks& G,
+void MultiplyJointBlocks(const Model& model, int first_group, int end_group, const JointBlocks& G,
                          const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out, Term term) {
-  for (int j = 0; j < num_groups; ++j) {
+  const int first_row = first_group < end_group ? model.row_group_offset(first_group) : 0;
+  for (int j = first_group; j < end_group; ++j) {
     const Joint& joint = model.row_group(j);
     const int m = joint.num_rows();
-    double* out_j = out.data() + model.row_group_offset(j);
+    double* out_j = out.data() + (model.row_group_offset(j) - first_row);
     std::fill_n(out_j, m, 0.0);
     const auto G_j = G[static_cast<size_t>(j)];
     for (int k = 0; k < joint.num_bodies(); ++k) {
@@ -361,13 +363,20 @@ void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::Vect
 
 void TangentKktSolver::MultiplyAbsJointJacobian(const Eigen::VectorXd& v,
                                                 Eigen::Ref<Eigen::VectorXd> out) const {
-  MultiplyJointBlocks(*model_, structure_->num_groups, G_, v, out,
+  MultiplyJointBlocks(*model_, 0, structure_->num_groups, G_, v, out,
                       [](double g, double x) { return std::abs(g) * std::abs(x); });
 }
 
 void TangentKktSolver::MultiplyJointJacobian(const Eigen::VectorXd& v,
                                              Eigen::Ref<Eigen::VectorXd> out) const {
-  MultiplyJointBlocks(*model_, structure_->num_groups, G_, v, out, [](double g, double x) { return g * x; });
+  MultiplyJointBlocks(*model_, 0, structure_->num_groups, G_, v, out,
+                      [](double g, double x) { return g * x; });
+}
+
+void TangentKktSolver::MultiplyCompliantJacobian(const Eigen::VectorXd& v,
+                                                 Eigen::Ref<Eigen::VectorXd> out) const {
+  MultiplyJointBlocks(*model_, model_->num_joints(), structure_->num_groups, G_, v, out,
+                      [](double g, double x) { return g * x; });
 }
 
 }  // namespace orthodyn

@@ -30,6 +30,10 @@ struct UrdfOptions {
   /// Gravity set by LoadUrdfFile / LoadUrdfString (URDF does not say). AddUrdf* leave the builder's
   /// gravity alone.
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
+  /// How <dynamics damping> enters (force_element.h): compliant rows by default, stable however
+  /// light the link; kExplicit evaluates it as a force (exact in forward dynamics, cheaper for
+  /// RATTLE when h·d/m is small, unstable when it is not).
+  ForcePath damping = ForcePath::kCompliant;
 };
 
 /// A URDF link kept as a named frame F rigidly attached to a body B (or to the world, kWorld):

@@ -36,6 +36,10 @@ class ORTHODYN_EXPORT JointInputs {
 /// order.
 ORTHODYN_EXPORT void CalcJointResiduals(const Model& model, const JointInputs& inputs,
                                         Eigen::Ref<Eigen::VectorXd> phi);
+/// The same for row groups [first_group, end_group) only, into their rows of phi.
+ORTHODYN_EXPORT void CalcRowGroupResiduals(const Model& model, const JointInputs& inputs,
+                                           int first_group, int end_group,
+                                           Eigen::Ref<Eigen::VectorXd> phi);
 /// The orthonormality residual r_kᵀ r_l − δ_kl (k ≤ l, order 00 01 02 11 12 22) of every body.
 ORTHODYN_EXPORT void CalcOrthonormalityResiduals(const Eigen::VectorXd& x,
                                                  Eigen::Ref<Eigen::VectorXd> phi);

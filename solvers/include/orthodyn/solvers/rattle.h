@@ -140,7 +140,7 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   // that misses. Valid for steps that continue from the state the last one ended in, at the same
   // h; `history_` counts such steps (0, 1, 2).
   // Compliant rows: rows num_joint_rows_ .. of the solver's, one per compliant element row.
-  int num_joint_rows_ = 0, num_compliant_rows_ = 0;
+  int num_joint_rows_ = 0, num_compliant_rows_ = 0, n_c_groups_ = 0;
   Eigen::VectorXd compliant_k_, compliant_d_;  // per row
   double compliance_h_ = 0.0;  // the h that the factor's compliant rows were formed for
   // At the factored configuration: the damper weight a and D (TangentKktSolver).
@@ -148,7 +148,8 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   // This step's first-kick row in the units of g: g_{n+1} + c₁ g_n + e + h D λ = 0.
   Eigen::VectorXd compliant_c1_, compliant_e_, first_kick_a_;
   Eigen::VectorXd g_start_, gdot_start_;  // g(x_n), G(x_n) ẋ_n
-  Eigen::VectorXd g_end_, lambda_c_;      // g(x_{n+1}), the first kick's λ
+  Eigen::VectorXd g_end_, lambda_c_;      // the estimate of g(x_{n+1}), the first kick's λ
+  Eigen::VectorXd bias_c_;                // (V̇ẋ)_n = −γ of the compliant rows at the start
   Eigen::VectorXd floor_base_c_;                // ε (|G||x| + scale) of the compliant rows
   // The step's start, to restore it when a step fails after the drift.
   Eigen::VectorXd start_x_, start_xdot_, start_reference_;

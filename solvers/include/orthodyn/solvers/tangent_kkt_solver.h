@@ -96,6 +96,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
 
   /// out = G_joint v at the factored configuration (one entry per joint row).
   void MultiplyJointJacobian(const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out) const;
+  /// The compliant rows' part of G v only (structure().num_rows − num_joint_rows entries).
+  void MultiplyCompliantJacobian(const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out) const;
   /// out = |G_joint| |v| entrywise at the factored configuration: with v = x, the size of the
   /// terms that make up each joint row of Φ, which bounds its round-off.
   void MultiplyAbsJointJacobian(const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out) const;
