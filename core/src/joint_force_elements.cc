@@ -115,8 +115,7 @@ class PointDistanceRow final : public CompliantRows {
   void DoCalcGamma(const JointInput& in, Eigen::Ref<Eigen::VectorXd> gamma) const override {
     const Vec3 d = Separation(in);
     const double L = d.norm();
-    const Vec3 ddot =
-        in.Xdot(1) * Homogeneous(point_b_) - in.Xdot(0) * Homogeneous(point_a_);
+    const Vec3 ddot = in.Xdot(1) * Homogeneous(point_b_) - in.Xdot(0) * Homogeneous(point_a_);
     gamma(0) = L > 0.0 ? -(ddot.squaredNorm() - std::pow(ddot.dot(d) / L, 2)) / L : 0.0;
   }
 

@@ -91,8 +91,8 @@ void PrintSummary(const SimulateArguments& args, const Robot& robot, const StepP
                    args.rtol > 0.0
                        ? fmt::format(" (error control: rtol {:g}, atol {:g})", args.rtol, args.atol)
                        : std::string()));
-  line(fmt::format("integrator steps: {} (h from {:.3g} to {:.3g} s)", stats.steps,
-                   stats.min_step, stats.max_step));
+  line(fmt::format("integrator steps: {} (h from {:.3g} to {:.3g} s)", stats.steps, stats.min_step,
+                   stats.max_step));
   if (!args.out.empty()) line(fmt::format("trajectory: {}", args.out));
   std::cout << out << std::flush;
 }

@@ -173,7 +173,9 @@ BatchOutcome SimulateBatch(const SimulateArguments& args, const StepPlan& plan,
         // A Robot is not thread-safe (its queries fill caches): each worker has its own, loaded
         // on its own thread so that its buffers come from that thread's malloc arena.
         const std::shared_ptr<Robot> r =
-            worker == 0 ? first : std::make_shared<Robot>(LoadRobot(args.robot, SimulateRobotOptions(args)));
+            worker == 0
+                ? first
+                : std::make_shared<Robot>(LoadRobot(args.robot, SimulateRobotOptions(args)));
         return [&, r](int i) {
           // Filled here and moved into place at the end, so that the threads do not write to
           // neighbouring entries of batch.runs while they step.

@@ -417,7 +417,7 @@ struct Robot::Impl {
   bool has_effort = false;
   bool dynamics_current = false;
   bool track_energy = true;
-  double element_power = 0.0;    // ElementPower() at the current state
+  double element_power = 0.0;  // ElementPower() at the current state
   EnergyBalance energy;
 };
 

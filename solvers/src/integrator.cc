@@ -53,9 +53,15 @@ void Integrator::CheckStep(const State& state, double h, const Eigen::VectorXd* 
 void Integrator::CountRejection(const StepFailure& failure) {
   ++stats_.rejected_steps;
   switch (failure.kind) {
-    case StepFailure::Kind::kNewton: ++stats_.rejected_newton; break;
-    case StepFailure::Kind::kFactorization: ++stats_.rejected_factorization; break;
-    case StepFailure::Kind::kNotFinite: ++stats_.rejected_not_finite; break;
+    case StepFailure::Kind::kNewton:
+      ++stats_.rejected_newton;
+      break;
+    case StepFailure::Kind::kFactorization:
+      ++stats_.rejected_factorization;
+      break;
+    case StepFailure::Kind::kNotFinite:
+      ++stats_.rejected_not_finite;
+      break;
   }
 }
 
@@ -91,8 +97,7 @@ void Integrator::StepWithHalvings(State* state, double h, const Eigen::VectorXd*
   StepWithHalvings(state, 0.5 * h, extra_force, h_min);
 }
 
-void Integrator::Advance(State* state, double t_end, double h,
-                         const Eigen::VectorXd* extra_force) {
+void Integrator::Advance(State* state, double t_end, double h, const Eigen::VectorXd* extra_force) {
   CheckStep(*state, h, extra_force);
   if (!(t_end >= state->t)) {
     throw std::invalid_argument(fmt::format("{}: Advance() to t = {} from t = {}: t_end is behind",

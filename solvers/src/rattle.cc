@@ -20,7 +20,9 @@ constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 // Round-off floor of an orthonormality row r_kᵀr_l − δ_kl: ε |G_i| |x| with |G_i| |x| ≤ 2.
 constexpr double kOrthonormalityFloor = 2.0 * kEpsilon;
 
-double MaxAbs(const Eigen::Ref<const Eigen::VectorXd>& v) { return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff(); }
+double MaxAbs(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff();
+}
 
 double OrthonormalityVelocityResidual(const State& state) {
   double worst = 0.0;
@@ -373,11 +375,10 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
       const double beta = a * d + 0.5 * h * k;
       const double gbar = (g_end_(i) - g_start_(i)) / h;
       const double first_kick_damper = first_kick_a_(i);
-      const double numerator = (2.0 / h) * lambda_c_(i) +
-                               d * ((1.0 - first_kick_damper) * gdot_start_(i) +
-                                    first_kick_damper * gbar) -
-                               d * (1.0 - a) * (2.0 * gbar - gdot_start_(i)) +
-                               0.5 * h * k * ws.phi_joint(n_j + i);
+      const double numerator =
+          (2.0 / h) * lambda_c_(i) +
+          d * ((1.0 - first_kick_damper) * gdot_start_(i) + first_kick_damper * gbar) -
+          d * (1.0 - a) * (2.0 * gbar - gdot_start_(i)) + 0.5 * h * k * ws.phi_joint(n_j + i);
       ws.s_joint(n_j + i) = beta > 0.0 ? numerator / beta : 0.0;
     }
   }
@@ -388,9 +389,8 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     failure->kind = StepFailure::Kind::kNotFinite;
     failure->t = t;
     failure->element = model.BodyLabel(BodyIndex(static_cast<int>(first / kBodyCoords)));
-    failure->what =
-        fmt::format("the velocities at the end of the step are not finite (first at {})",
-                    failure->element);
+    failure->what = fmt::format(
+        "the velocities at the end of the step are not finite (first at {})", failure->element);
     RestoreStart(state);
     return false;
   }

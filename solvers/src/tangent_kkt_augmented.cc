@@ -75,8 +75,7 @@ void TangentKktSolver::EquilibrateAugmented() {
   }
   for (int j = 0; j < structure_->num_groups; ++j) {
     const Joint& joint = model.row_group(j);
-    const auto f =
-        scale_.segment(body_rows + model.row_group_offset(j), joint.num_rows());
+    const auto f = scale_.segment(body_rows + model.row_group_offset(j), joint.num_rows());
     auto A_hat = A_hat_[static_cast<size_t>(j)];
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
@@ -196,8 +195,7 @@ void TangentKktSolver::SolveAugmented(Eigen::VectorXd* mu) {
   z_rhs_.tail(structure_->num_rows) = scale_.tail(structure_->num_rows).cwiseProduct(sigma_);
   for (int j = 0; j < structure_->num_groups; ++j) {
     const Joint& joint = model.row_group(j);
-    const auto sigma_hat =
-        z_rhs_.segment(body_rows + model.row_group_offset(j), joint.num_rows());
+    const auto sigma_hat = z_rhs_.segment(body_rows + model.row_group_offset(j), joint.num_rows());
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;

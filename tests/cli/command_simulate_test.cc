@@ -172,7 +172,6 @@ TEST(CliSimulate, NumericalFailureExitsWith3AndKeepsTheRows) {
   std::filesystem::remove(out);
 }
 
-
 // With --rtol the step follows the error estimate inside each --dt interval; the summary says so
 // and reports the range of h and the rejections by cause.
 TEST(CliSimulate, ErrorControlIsSelectedByRtolAndReported) {
@@ -189,8 +188,7 @@ TEST(CliSimulate, ErrorControlIsSelectedByRtolAndReported) {
 
 TEST(CliSimulate, ANegativeToleranceIsBadInput) {
   ORTHODYN_REQUIRE_SHARED_ROBOTS();
-  const Result r =
-      RunCli({"simulate", (kRobots / "ur5_robot.urdf").string(), "--rtol", "-1"});
+  const Result r = RunCli({"simulate", (kRobots / "ur5_robot.urdf").string(), "--rtol", "-1"});
   EXPECT_NE(r.status, 0);
   EXPECT_THAT(r.err, HasSubstr("--rtol: must be finite and >= 0, got -1"));
   const Result unknown =

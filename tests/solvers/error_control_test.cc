@@ -59,7 +59,8 @@ ControlledRun Integrate(const Model& model, State state, double t_end, double rt
   rattle.set_options(policy);
   const auto start = std::chrono::steady_clock::now();
   rattle.Advance(&state, t_end, 1e-3);
-  const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cpu =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return {state, rattle.stats(), cpu};
 }
 
@@ -80,8 +81,8 @@ TEST(ErrorControl, LightCartPoleRunsTenSecondsAndConvergesWithTheTolerance) {
   const double difference = (coarse.state.x - fine.state.x).cwiseAbs().maxCoeff();
   std::cout << "  cart-pole, 10 s: rtol 1e-8: " << coarse.stats.steps << " steps ("
             << coarse.stats.rejected_steps << " rejected, h from " << coarse.stats.min_step
-            << " to " << coarse.stats.max_step << "), " << coarse.cpu_s << " s; rtol 1e-10: "
-            << fine.stats.steps << " steps, " << fine.cpu_s
+            << " to " << coarse.stats.max_step << "), " << coarse.cpu_s
+            << " s; rtol 1e-10: " << fine.stats.steps << " steps, " << fine.cpu_s
             << " s; max |x_coarse - x_fine| = " << difference << "\n";
   EXPECT_LT(difference, 1e-4);
   EXPECT_LE(coarse.stats.max_position_residual, 1e-12);
@@ -163,7 +164,8 @@ TEST(ErrorControl, FourBarPassesItsSingularConfigurations) {
               << "), published (" << published[k].x() << ", " << published[k].y() << ")\n";
     EXPECT_LT((B0 - published[k]).norm(), 1e-3) << "t = " << times[k];
   }
-  const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cpu =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "  four-bar, 20 s: " << rattle.stats().steps << " steps ("
             << rattle.stats().rejected_steps << " rejected: " << rattle.stats().rejected_newton
             << " Newton, " << rattle.stats().rejected_factorization << " factorization, "

@@ -11,9 +11,9 @@
 #include "orthodyn/core/types.h"
 #include "orthodyn/export.h"
 #include "orthodyn/io/urdf_loader.h"
+#include "orthodyn/solvers/integrator.h"
 #include "orthodyn/solvers/integrator_stats.h"
 #include "orthodyn/solvers/joint_reactions.h"
-#include "orthodyn/solvers/integrator.h"
 #include "orthodyn/solvers/rattle.h"
 
 namespace orthodyn {

@@ -36,11 +36,11 @@ struct IntegratorOptions {
 struct StepFailure {
   enum class Kind { kNewton, kFactorization, kNotFinite };
   Kind kind = Kind::kNewton;
-  double t = 0.0;        ///< the start of the attempted step
-  int iterations = 0;    ///< Newton iterations spent
-  double residual = 0.0; ///< the residual that failed (max |Φ|), when there is one
-  std::string element;   ///< the joint, body or force element at fault
-  std::string what;      ///< one clause: what failed, with the numbers
+  double t = 0.0;         ///< the start of the attempted step
+  int iterations = 0;     ///< Newton iterations spent
+  double residual = 0.0;  ///< the residual that failed (max |Φ|), when there is one
+  std::string element;    ///< the joint, body or force element at fault
+  std::string what;       ///< one clause: what failed, with the numbers
 };
 
 /// One interface for every integrator (RATTLE, generalized-α): fixed steps with rejection, or an
@@ -103,13 +103,11 @@ class ORTHODYN_EXPORT Integrator {
 
  private:
   void CheckStep(const State& state, double h, const Eigen::VectorXd* extra_force);
-  void StepWithHalvings(State* state, double h, const Eigen::VectorXd* extra_force,
-                        double h_min);
+  void StepWithHalvings(State* state, double h, const Eigen::VectorXd* extra_force, double h_min);
   void CountRejection(const StepFailure& failure);
   [[noreturn]] void ThrowBelowMinimum(const StepFailure& failure, double h, double h_min) const;
   /// One error-controlled step from `state`; returns the step to try next.
-  double ControlledStep(State* state, double h, double h_min,
-                        const Eigen::VectorXd* extra_force);
+  double ControlledStep(State* state, double h, double h_min, const Eigen::VectorXd* extra_force);
 
   const Model* model_;
   IntegratorOptions options_;

@@ -150,7 +150,7 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   Eigen::VectorXd g_start_, gdot_start_;  // g(x_n), G(x_n) ẋ_n
   Eigen::VectorXd g_end_, lambda_c_;      // the estimate of g(x_{n+1}), the first kick's λ
   Eigen::VectorXd bias_c_;                // (V̇ẋ)_n = −γ of the compliant rows at the start
-  Eigen::VectorXd floor_base_c_;                // ε (|G||x| + scale) of the compliant rows
+  Eigen::VectorXd floor_base_c_;          // ε (|G||x| + scale) of the compliant rows
   // The step's start, to restore it when a step fails after the drift.
   Eigen::VectorXd start_x_, start_xdot_, start_reference_;
   double start_t_ = 0.0;

@@ -139,10 +139,10 @@ class ORTHODYN_EXPORT TangentKktSolver {
   mutable std::vector<Mat34> residual_;   // per body: M u − r − Gᵀμ, for RecoverLambda
   Eigen::VectorXd sigma_, mu_rhs_;        // joint rows
   double compliant_h_ = 0.0;  // compliant rows: the step they are formed for (0: D set directly),
-  Eigen::VectorXd compliant_k_, compliant_d_;  // their k and d,
+  Eigen::VectorXd compliant_k_, compliant_d_;      // their k and d,
   Eigen::VectorXd compliant_weight_, compliance_;  // and a and D at the last Factorize
-  Eigen::VectorXd scale_;                 // equilibration: S rows (Schur) or K rows (augmented)
-  double t_ = 0.0;                        // time of the factored configuration, for messages
+  Eigen::VectorXd scale_;  // equilibration: S rows (Schur) or K rows (augmented)
+  double t_ = 0.0;         // time of the factored configuration, for messages
   // augmented path: (6 nb + joint rows)
   Eigen::VectorXd z_, z_rhs_, z_residual_, z_correction_;
   JointBlocks A_hat_;            // per joint: the equilibrated A, F A E

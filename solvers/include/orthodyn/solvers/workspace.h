@@ -48,7 +48,7 @@ class ORTHODYN_EXPORT Workspace {
   void CheckBelongsTo(const Model& model) const;
 
   // Acceleration stage (forward dynamics) outputs.
-  Eigen::VectorXd xddot;     ///< (12 nb) ẍ
+  Eigen::VectorXd xddot;  ///< (12 nb) ẍ
   /// (joint rows, then any compliant rows) multipliers: the joint force on the bodies is Gᵀμ;
   /// for an integrator, impulses over its last solve.
   Eigen::VectorXd mu;
