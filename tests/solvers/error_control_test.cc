@@ -28,18 +28,17 @@ Model LightCartPole() {
       builder.AddBody(Body("cart", 1e-6, Vec3::Zero(), Vec3::Constant(1e-8).asDiagonal()));
   const BodyIndex pole =
       builder.AddBody(Body("pole", 1.0, Vec3(0, 0, -1), Vec3::Constant(1e-4).asDiagonal()));
-  JointSpec rail;
-  rail.name = "rail";
-  rail.type = "prismatic";
-  rail.bodies = {kWorld, cart};
-  rail.axis = Vec3::UnitX();
-  builder.AddJoint(registry.Create(rail));
-  JointSpec hinge;
-  hinge.name = "hinge";
-  hinge.type = "revolute";
-  hinge.bodies = {cart, pole};
-  hinge.axis = Vec3::UnitY();
-  builder.AddJoint(registry.Create(hinge));
+  auto add = [&](const char* name, const char* type, BodyIndex parent, BodyIndex child,
+                 const Vec3& axis) {
+    JointSpec spec;
+    spec.name = name;
+    spec.type = type;
+    spec.bodies = {parent, child};
+    spec.axis = axis;
+    builder.AddJoint(registry.Create(spec));
+  };
+  add("rail", "prismatic", kWorld, cart, Vec3::UnitX());
+  add("hinge", "revolute", cart, pole, Vec3::UnitY());
   builder.SetGravity(Vec3(0, 0, -9.81));
   return std::move(builder).Build();
 }
