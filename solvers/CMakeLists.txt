@@ -6,6 +6,7 @@ orthodyn_add_room(solvers DEPENDS joints SOURCES
   src/cholmod_solver.cc
   src/simplicial_cholesky.cc
   src/forward_dynamics.cc
+  src/generalized_alpha.cc
   src/joint_inputs.cc
   src/joint_reactions.cc
   src/integrator.cc

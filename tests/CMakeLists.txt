@@ -34,7 +34,8 @@ orthodyn_add_test(solvers_test SOURCES
   solvers/leave_out_test.cc
   solvers/cholmod_solver_test.cc
   solvers/batch_test.cc
-  solvers/compliant_rows_test.cc)
+  solvers/compliant_rows_test.cc
+  solvers/generalized_alpha_test.cc)
 orthodyn_add_test(integration_test SOURCES
   integration/symmetric_top_test.cc
   integration/free_body_test.cc)

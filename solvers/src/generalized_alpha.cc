@@ -1,0 +1,475 @@
+#include "orthodyn/solvers/generalized_alpha.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "orthodyn/core/error.h"
+#include "orthodyn/core/invariants.h"
+#include "orthodyn/core/model.h"
+#include "orthodyn/solvers/forward_dynamics.h"
+#include "orthodyn/solvers/joint_inputs.h"
+#include "solver_scratch.h"
+
+namespace orthodyn {
+namespace {
+
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+// Near its floors the residual wanders instead of falling (a row's evaluation error is a sum of
+// up to 32 rounded terms in the built-in joints, times 2 for the rounding of x): a residual
+// within this many floors that has stopped falling is round-off, as in RattleOptions.
+constexpr double kStagnationFloors = 64.0;
+
+double MaxAbs(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff();
+}
+
+double OrthonormalityVelocityResidual(const State& state) {
+  double worst = 0.0;
+  for (int b = 0; b < state.num_bodies(); ++b) {
+    const Mat3 W = state.R(BodyIndex(b)).transpose() * state.Xdot(BodyIndex(b)).leftCols<3>();
+    worst = std::max(worst, (W + W.transpose()).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
+// s_orth = G_orth(x) u per body: the entries k ≤ l of Rᵀ U_R + U_Rᵀ R (the derivative of
+// RᵀR − I along u), in the order of CalcOrthonormalityResiduals.
+void MultiplyOrthonormalityJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                                    Eigen::VectorXd* out) {
+  const Eigen::Index nb = x.size() / kBodyCoords;
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    const Mat3 R = Eigen::Map<const Mat34>(x.data() + kBodyCoords * b).leftCols<3>();
+    const Mat3 U = Eigen::Map<const Mat34>(u.data() + kBodyCoords * b).leftCols<3>();
+    const Mat3 C = R.transpose() * U + U.transpose() * R;
+    out->segment<kOrthonormalityRows>(kOrthonormalityRows * b) << C(0, 0), C(0, 1), C(0, 2),
+        C(1, 1), C(1, 2), C(2, 2);
+  }
+}
+
+WorkspaceOptions WithCompliantRows(const Model& model, WorkspaceOptions options) {
+  options.compliant_rows = model.num_compliant_groups() > 0;
+  return options;
+}
+
+const GeneralizedAlphaOptions& Checked(const GeneralizedAlphaOptions& options) {
+  if (!(options.rho_infinity >= 0.0 && options.rho_infinity <= 1.0)) {
+    throw std::invalid_argument(fmt::format(
+        "GeneralizedAlpha: rho_infinity must be in [0, 1], got {}", options.rho_infinity));
+  }
+  if (!(options.newton_tolerance > 0.0)) {
+    throw std::invalid_argument(fmt::format(
+        "GeneralizedAlpha: newton_tolerance must be positive, got {}", options.newton_tolerance));
+  }
+  if (options.max_newton_iterations < 1) {
+    throw std::invalid_argument(
+        fmt::format("GeneralizedAlpha: max_newton_iterations must be at least 1, got {}",
+                    options.max_newton_iterations));
+  }
+  return options;
+}
+
+}  // namespace
+
+bool GeneralizedAlpha::HistoryPoint::Matches(const State& state) const {
+  return valid && state.t == t && state.x == x && state.xdot == xdot;
+}
+
+GeneralizedAlpha::GeneralizedAlpha(const Model& model, GeneralizedAlphaOptions options,
+                                   WorkspaceOptions workspace_options)
+    : Integrator(model, IntegratorOptions{}),
+      model_(&model),
+      options_(Checked(options)),
+      ws_(model, WithCompliantRows(model, workspace_options)),
+      trial_(model) {
+  const double rho = options_.rho_infinity;
+  alpha_m_ = (2.0 * rho - 1.0) / (rho + 1.0);
+  alpha_f_ = rho / (rho + 1.0);
+  gamma_ = 0.5 + alpha_f_ - alpha_m_;
+  beta_ = 0.25 * (gamma_ + 0.5) * (gamma_ + 0.5);
+  stats_.symbolic_analyses = ws_.num_symbolic_analyses();
+
+  const KktStructure& structure = ws_.scratch().kkt.structure();
+  solved_compliant_ = structure.compliant_rows;
+  num_joint_rows_ = structure.num_joint_rows;
+  num_compliant_rows_ = structure.num_rows - structure.num_joint_rows;
+  for (Eigen::VectorXd* v : {&compliant_k_, &compliant_d_, &compliant_D_}) {
+    v->setZero(num_compliant_rows_);
+  }
+  for (int i = 0; i < (solved_compliant_ ? model.num_compliant_groups() : 0); ++i) {
+    const CompliantRows& rows = model.compliant_group(i);
+    const int off = model.row_group_offset(model.num_joints() + i) - num_joint_rows_;
+    compliant_k_.segment(off, rows.num_rows()).setConstant(rows.stiffness());
+    compliant_d_.segment(off, rows.num_rows()).setConstant(rows.damping());
+  }
+  const Eigen::Index n = model.num_coordinates();
+  for (HistoryPoint* p : {&end_, &start_, &step_}) {
+    for (Eigen::VectorXd* v : {&p->x, &p->xdot, &p->a, &p->xddot}) v->setZero(n);
+  }
+  for (Eigen::VectorXd* v : {&end_prev_xddot_, &x_pred_, &xdot_pred_, &xddot_, &xddot_next_}) {
+    v->setZero(n);
+  }
+  g_dot_.setZero(structure.num_rows);
+  g_xddot_.setZero(structure.num_rows);
+}
+
+GeneralizedAlpha::~GeneralizedAlpha() = default;
+
+void GeneralizedAlpha::Restart() {
+  Integrator::Restart();
+  stats_.symbolic_analyses = ws_.num_symbolic_analyses();
+  factorizations_before_run_ = ws_.num_numeric_factorizations();
+  end_.valid = false;
+  start_.valid = false;
+  end_prev_h_ = 0.0;
+}
+
+void GeneralizedAlpha::BeginRun(const State& state) {
+  if (options_.track_energy) {
+    const std::optional<double> E = TotalEnergy(*model_, state);
+    stats_.energy_defined = E.has_value();
+    stats_.initial_energy = E.value_or(0.0);
+  }
+}
+
+std::int64_t GeneralizedAlpha::NumFactorizations() const {
+  return ws_.num_numeric_factorizations() - factorizations_before_run_;
+}
+
+void GeneralizedAlpha::StartStep(const State& state, double h, const Eigen::VectorXd* extra_force) {
+  const Model& model = *model_;
+  internal::SolverScratch& ws = ws_.scratch();
+  const bool from_end = end_.Matches(state);
+  const HistoryPoint* from = from_end ? &end_ : start_.Matches(state) ? &start_ : nullptr;
+  step_.x = state.x;
+  step_.xdot = state.xdot;
+  step_.t = state.t;
+  step_.valid = true;
+  if (from != nullptr) {
+    step_.xddot = from->xddot;
+    // a_n ≈ ẍ(t_n + (α_m − α_f) h_n): the offset from ẍ_n scales with the step.
+    const double scale = from->a_h > 0.0 ? h / from->a_h : 0.0;
+    step_.a = from->xddot + scale * (from->a - from->xddot);
+    step_.a_h = h;
+    xddot_ = step_.xddot;
+    if (from_end && end_prev_h_ > 0.0) {  // ẍ is smooth in t: extrapolate it to t_{n+1}
+      xddot_.noalias() += (h / end_prev_h_) * (step_.xddot - end_prev_xddot_);
+    }
+    return;
+  }
+  // A fresh start: ẍ_0 from the step's own KKT matrix at x_0, i.e. forward dynamics with the
+  // compliant forces as the step linearizes them, λ = −k g − d ġ − (k β' + d γ') (G ẍ + Ġ ẋ).
+  // For an element the step resolves this is the exact ẍ_0 to O(h d / m + h² k / m), which the
+  // start tolerates (a_0 = ẍ_0 is itself O(h) from the ẍ(Δ h) the method carries). For one it
+  // does not, the exact ẍ_0 is an impulse the step cannot follow: started from it, the step
+  // overshoots (linear analysis, ρ∞ = 0.9: a chain stretched at rest with h d / m = 1e4 gains
+  // energy ×1e3), while from this ẍ_0 no mode started at rest gains energy for any h² k / m,
+  // h d / m and ρ∞.
+  ws.inputs.Bind(state.x, &state.xdot, state.t, &state.reference_positions);
+  ws.kkt.Factorize(state.x, ws.inputs, state.t);
+  ws.x_factored = state.x;
+  CalcGeneralizedForces(model, state, ws.f,
+                        solved_compliant_ ? ForceSelection::kExplicitOnly : ForceSelection::kAll);
+  if (extra_force != nullptr) ws.f += *extra_force;
+  internal::CalcGamma(model, state, &ws);
+  const Eigen::Index n_j = num_joint_rows_;
+  if (num_compliant_rows_ > 0) {
+    CalcJointResiduals(model, ws.inputs, ws.phi_joint);
+    ws.kkt.MultiplyJointJacobian(state.xdot, g_dot_);
+    for (Eigen::Index i = 0; i < num_compliant_rows_; ++i) {
+      ws.s_joint(n_j + i) -= compliant_D_(i) * (compliant_k_(i) * ws.phi_joint(n_j + i) +
+                                                compliant_d_(i) * g_dot_(n_j + i));
+    }
+  }
+  ws.kkt.Solve(ws.f, ws.s_orth, ws.s_joint, &step_.xddot, &ws_.mu);
+  step_.a = step_.xddot;
+  step_.a_h = 0.0;
+  xddot_ = step_.xddot;
+}
+
+double GeneralizedAlpha::ResidualInFloors(int* worst) const {
+  const internal::SolverScratch& ws = ws_.scratch();
+  const Eigen::Index n_orth = ws.phi_orth.size();
+  double in_floors = -1.0;
+  auto consider = [&](double value, Eigen::Index index) {
+    // NaN compares false: a non-finite residual is reported as the worst
+    if (!(value <= in_floors)) {
+      in_floors = value;
+      *worst = static_cast<int>(index);
+    }
+  };
+  for (Eigen::Index i = 0; i < n_orth; ++i) consider(std::abs(ws.phi_orth(i)) / orth_floor_, i);
+  for (Eigen::Index i = 0; i < num_joint_rows_; ++i) {
+    consider(std::abs(ws.phi_joint(i)) / ws.phi_floor(i), n_orth + i);
+  }
+  consider(change_ / change_floor_, n_orth + num_joint_rows_ + change_coordinate_);
+  return in_floors;
+}
+
+// Rows 0 .. 6 nb − 1 are orthonormality rows, then the joint rows, then (the change of x) the
+// coordinates.
+std::string GeneralizedAlpha::ElementOf(int worst) const {
+  const Model& model = *model_;
+  const internal::SolverScratch& ws = ws_.scratch();
+  const int n_orth = static_cast<int>(ws.phi_orth.size());
+  if (worst < n_orth) {
+    return fmt::format("body '{}' (orthonormality of R)",
+                       model.body(BodyIndex(worst / kOrthonormalityRows)).name());
+  }
+  if (worst < n_orth + num_joint_rows_) {
+    return model.RowGroupLabel(ws.kkt.structure().row_joint[static_cast<size_t>(worst - n_orth)]);
+  }
+  const int coordinate = worst - n_orth - num_joint_rows_;
+  return model.BodyLabel(BodyIndex(coordinate / kBodyCoords));
+}
+
+void GeneralizedAlpha::FillNewtonFailure(int iterations, double in_floors, int worst,
+                                         double residual, double t, StepFailure* failure) const {
+  const internal::SolverScratch& ws = ws_.scratch();
+  const int n_orth = static_cast<int>(ws.phi_orth.size());
+  failure->kind = StepFailure::Kind::kNewton;
+  failure->t = t;
+  failure->iterations = iterations;
+  failure->residual = residual;
+  failure->element = ElementOf(worst);
+  const bool is_change = worst >= n_orth + num_joint_rows_;
+  const double floor = worst < n_orth ? orth_floor_
+                       : is_change    ? change_floor_
+                                      : ws.phi_floor(worst - n_orth);
+  failure->what = fmt::format(
+      "Newton on the index-3 equations did not converge in {} iterations (max |Φ| = {:.3g}; "
+      "worst {} at {}: {:.3g} times its round-off floor {:.3g}, tolerance {:g} floors)",
+      iterations, residual, is_change ? "change of x" : "row", failure->element, in_floors, floor,
+      options_.newton_tolerance);
+}
+
+bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
+                               StepFailure* failure) {
+  const Model& model = *model_;
+  internal::SolverScratch& ws = ws_.scratch();
+  const Eigen::Index n_j = num_joint_rows_;
+  const Eigen::Index n_c = num_compliant_rows_;
+  const double t = state->t;
+  const double t1 = t + h;
+  const double ratio = (1.0 - alpha_f_) / (1.0 - alpha_m_);
+  const double beta_h = h * h * beta_ * ratio;  // β' = dx_{n+1}/dẍ_{n+1}
+  const double gamma_h = h * gamma_ * ratio;    // γ' = dẋ_{n+1}/dẍ_{n+1}
+  if (n_c > 0 && h != compliance_h_) {
+    for (Eigen::Index i = 0; i < n_c; ++i) {
+      compliant_D_(i) = 1.0 / (compliant_k_(i) * beta_h + compliant_d_(i) * gamma_h);
+    }
+    ws.kkt.SetCompliance(compliant_D_);
+    compliance_h_ = h;
+  }
+  // A start that cannot be factored is the caller's state: no smaller step helps, so it throws.
+  StartStep(*state, h, extra_force);
+  if (!xddot_.allFinite()) {
+    failure->kind = StepFailure::Kind::kNotFinite;
+    failure->t = t;
+    failure->element = "the initial accelerations";
+    failure->what = "forward dynamics at the start of the run gave non-finite accelerations";
+    return false;
+  }
+
+  // x^k = x_pred + β' ẍ^k and ẋ^k = ẋ_pred + γ' ẍ^k, with a_{n+1} = a_part + ratio ẍ_{n+1}.
+  const double a_factor = 1.0 / (1.0 - alpha_m_);
+  x_pred_ = step_.x;
+  x_pred_.noalias() += h * step_.xdot;
+  x_pred_.noalias() += (h * h * (0.5 - beta_) - h * h * beta_ * alpha_m_ * a_factor) * step_.a;
+  x_pred_.noalias() += (h * h * beta_ * alpha_f_ * a_factor) * step_.xddot;
+  xdot_pred_ = step_.xdot;
+  xdot_pred_.noalias() += (h * (1.0 - gamma_) - h * gamma_ * alpha_m_ * a_factor) * step_.a;
+  xdot_pred_.noalias() += (h * gamma_ * alpha_f_ * a_factor) * step_.xddot;
+  trial_.t = t1;
+  trial_.reference_positions = state->reference_positions;
+  const ForceSelection forces =
+      solved_compliant_ ? ForceSelection::kExplicitOnly : ForceSelection::kAll;
+
+  int iterations = 0;
+  double residual = 0.0;  // max |Φ| over the orthonormality and joint rows
+  double in_floors = 0.0, one_ago = 0.0, two_ago = 0.0;
+  // The iteration contracts linearly (generalized_alpha.h); with evaluation noise e per
+  // iteration the error settles at e / (1 − ρ). ρ is measured far above the floors.
+  double contraction = 0.0;
+  int worst = 0;
+  for (;;) {
+    trial_.x = x_pred_;
+    trial_.x.noalias() += beta_h * xddot_;
+    trial_.xdot = xdot_pred_;
+    trial_.xdot.noalias() += gamma_h * xddot_;
+    ws.inputs.Bind(trial_.x, &trial_.xdot, t1, &trial_.reference_positions);
+    CalcOrthonormalityResiduals(trial_.x, ws.phi_orth);
+    CalcJointResiduals(model, ws.inputs, ws.phi_joint);
+    if (iterations >= 1) {
+      // Floors (GeneralizedAlphaOptions), with G at the last iterate: it changes x^k's floor
+      // only in its last digits.
+      const double spread = beta_h * MaxAbs(xddot_);
+      const double coordinate_scale = std::max(1.0, MaxAbs(trial_.x)) + spread;
+      ws.kkt.MultiplyAbsJointJacobian(trial_.x, ws.phi_floor);
+      ws.phi_floor = kEpsilon * (ws.phi_floor.array() + coordinate_scale).matrix();
+      orth_floor_ = kEpsilon * (2.0 + spread);
+      change_floor_ = kEpsilon * coordinate_scale;
+      residual = std::max(MaxAbs(ws.phi_orth), MaxAbs(ws.phi_joint.head(n_j)));
+      two_ago = one_ago;
+      one_ago = in_floors;
+      in_floors = ResidualInFloors(&worst);
+      if (in_floors <= options_.newton_tolerance) break;
+      if (iterations >= 2 && one_ago > 1e3 * kStagnationFloors) {
+        contraction = std::max(contraction, std::min(in_floors / one_ago, 0.99));
+      }
+      const double noise = kStagnationFloors / (1.0 - contraction);
+      const bool slow = (iterations >= 2 && in_floors > 0.5 * one_ago) ||
+                        (iterations >= 3 && in_floors > 0.25 * two_ago);
+      if (slow && in_floors <= noise) break;  // round-off, not failure
+      // At a contraction ρ the tolerance is ln(tolerance / residual) / ln ρ iterations away; a
+      // step that cannot get there within the limit is rejected now rather than after it.
+      const bool hopeless =
+          iterations >= 3 && contraction > 0.0 &&
+          iterations + std::log(options_.newton_tolerance / in_floors) / std::log(contraction) >
+              options_.max_newton_iterations;
+      const bool diverging = iterations >= 2 && in_floors >= one_ago;
+      if (iterations >= options_.max_newton_iterations || hopeless || diverging ||
+          !std::isfinite(in_floors)) {
+        FillNewtonFailure(iterations, in_floors, worst, residual, t, failure);
+        if (diverging && std::isfinite(in_floors)) {
+          failure->what +=
+              fmt::format("; the iteration stopped contracting ({:.3g} floors after {:.3g})",
+                          in_floors, one_ago);
+        }
+        stats_.newton_iterations += iterations;
+        return false;
+      }
+    }
+    try {
+      ws.kkt.Factorize(trial_.x, ws.inputs, t1);
+    } catch (const NumericalError& e) {
+      ws.x_factored.setConstant(std::numeric_limits<double>::quiet_NaN());
+      failure->kind = StepFailure::Kind::kFactorization;
+      failure->t = t;
+      failure->iterations = iterations;
+      failure->residual = residual;
+      failure->element = e.element();
+      failure->what =
+          fmt::format("the factorization at Newton iterate {} failed: {}", iterations, e.what());
+      stats_.newton_iterations += iterations;
+      return false;
+    }
+    ws.x_factored = trial_.x;
+    CalcGeneralizedForces(model, trial_, ws.f, forces);
+    if (extra_force != nullptr) ws.f += *extra_force;
+    // Constraint rows: G u = G ẍ^k − Φ(x^k) / β', Newton on Φ(x_{n+1}) = 0 in ẍ_{n+1}.
+    MultiplyOrthonormalityJacobian(trial_.x, xddot_, &ws.s_orth);
+    ws.s_orth.noalias() -= (1.0 / beta_h) * ws.phi_orth;
+    ws.kkt.MultiplyJointJacobian(xddot_, g_xddot_);
+    ws.s_joint.head(n_j) = g_xddot_.head(n_j) - (1.0 / beta_h) * ws.phi_joint.head(n_j);
+    if (n_c > 0) {
+      // Compliant rows: λ = −k g − d ġ at t_{n+1}, linearized in ẍ_{n+1}.
+      ws.kkt.MultiplyJointJacobian(trial_.xdot, g_dot_);
+      for (Eigen::Index i = 0; i < n_c; ++i) {
+        ws.s_joint(n_j + i) =
+            g_xddot_(n_j + i) - compliant_D_(i) * (compliant_k_(i) * ws.phi_joint(n_j + i) +
+                                                   compliant_d_(i) * g_dot_(n_j + i));
+      }
+    }
+    ws.kkt.Solve(ws.f, ws.s_orth, ws.s_joint, &xddot_next_, &ws_.mu);
+    ++iterations;
+    if (!xddot_next_.allFinite()) {
+      Eigen::Index first = 0;
+      while (first < xddot_next_.size() && std::isfinite(xddot_next_(first))) ++first;
+      failure->kind = StepFailure::Kind::kNotFinite;
+      failure->t = t;
+      failure->iterations = iterations;
+      failure->residual = residual;
+      failure->element = model.BodyLabel(BodyIndex(static_cast<int>(first / kBodyCoords)));
+      failure->what =
+          fmt::format("the accelerations of Newton iterate {} are not finite (first at {})",
+                      iterations, failure->element);
+      stats_.newton_iterations += iterations;
+      return false;
+    }
+    change_ = beta_h * (xddot_next_ - xddot_).cwiseAbs().maxCoeff(&change_coordinate_);
+    xddot_.swap(xddot_next_);
+  }
+  stats_.newton_iterations += iterations;
+
+  // x_{n+1} = x^k; the factor is at x^{k−1}, which differs from it within the floors, so it
+  // serves the projection as the factor at x_{n+1} would.
+  if (options_.project_velocities) {
+    // M w − Gᵀλ = M ẋ_{n+1}, G w = 0 on the constraint rows (scleronomic), and the compliant
+    // rows, which are forces, keep their rate: G w + D λ = G ẋ_{n+1}.
+    MultiplyMassMatrix(model, trial_.xdot, ws.rhs);
+    ws.s_orth.setZero();
+    ws.s_joint.setZero();
+    if (n_c > 0) {
+      ws.kkt.MultiplyJointJacobian(trial_.xdot, g_dot_);
+      ws.s_joint.tail(n_c) = g_dot_.tail(n_c);
+    }
+    ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.u, &ws_.mu);
+    if (!ws.u.allFinite()) {
+      Eigen::Index first = 0;
+      while (first < ws.u.size() && std::isfinite(ws.u(first))) ++first;
+      failure->kind = StepFailure::Kind::kNotFinite;
+      failure->t = t;
+      failure->iterations = iterations;
+      failure->element = model.BodyLabel(BodyIndex(static_cast<int>(first / kBodyCoords)));
+      failure->what = fmt::format(
+          "the projected velocities at the end of the step are not finite (first at {})",
+          failure->element);
+      return false;
+    }
+    trial_.xdot.swap(ws.u);
+  } else if (!trial_.xdot.allFinite()) {
+    failure->kind = StepFailure::Kind::kNotFinite;
+    failure->t = t;
+    failure->iterations = iterations;
+    failure->element = "the velocities";
+    failure->what = "the velocities at the end of the step are not finite";
+    return false;
+  }
+
+  // The step is taken: its start becomes the history's start, its end the history's end.
+  start_.x.swap(step_.x);
+  start_.xdot.swap(step_.xdot);
+  start_.a.swap(step_.a);
+  start_.xddot.swap(step_.xddot);
+  start_.t = step_.t;
+  start_.a_h = step_.a_h;
+  start_.valid = true;
+  end_prev_xddot_ = start_.xddot;
+  end_prev_h_ = h;
+  end_.x = trial_.x;
+  end_.xdot = trial_.xdot;
+  end_.xddot = xddot_;
+  end_.a = start_.xddot;
+  end_.a *= alpha_f_ * a_factor;
+  end_.a.noalias() -= (alpha_m_ * a_factor) * start_.a;
+  end_.a.noalias() += ratio * xddot_;
+  end_.t = t1;
+  end_.a_h = h;
+  end_.valid = true;
+
+  state->x = trial_.x;
+  state->xdot = trial_.xdot;
+  state->t = t1;
+  // No angle moves by π in one step that Newton converged on, so the new reference is unambiguous.
+  if (model.num_joint_positions() > 0) UpdateReferencePositions(model, state);
+  // The reference positions are part of where the step ends; a next step from here reads them.
+  ++stats_.steps;
+  stats_.numeric_factorizations = NumFactorizations();
+  stats_.max_position_residual = std::max(stats_.max_position_residual, residual);
+  ws.kkt.MultiplyJointJacobian(state->xdot, g_dot_);
+  const double velocity_residual =
+      std::max(MaxAbs(g_dot_.head(n_j)), OrthonormalityVelocityResidual(*state));
+  stats_.max_velocity_residual = std::max(stats_.max_velocity_residual, velocity_residual);
+  if (options_.track_energy && stats_.energy_defined) {
+    const double E = *TotalEnergy(model, *state);
+    stats_.max_energy_error =
+        std::max(stats_.max_energy_error, std::abs(E - stats_.initial_energy));
+  }
+  return true;
+}
+
+}  // namespace orthodyn
