@@ -18,7 +18,8 @@ std::unique_ptr<Integrator> MakeIntegrator(std::string_view name, const Model& m
   if (integrator == nullptr) {
     std::string known;
     for (const std::string& n : IntegratorNames()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument(fmt::format("unknown integrator '{}' (known: {})", name, known));
+    throw std::invalid_argument(
+        fmt::format("unknown integrator '{}' (known: {})", name, known));
   }
   integrator->set_options(options);
   return integrator;
