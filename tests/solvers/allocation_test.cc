@@ -16,6 +16,7 @@
 #include "orthodyn/io/robot.h"
 #include "orthodyn/joints/registry.h"
 #include "orthodyn/solvers/forward_dynamics.h"
+#include "orthodyn/solvers/generalized_alpha.h"
 #include "orthodyn/solvers/rattle.h"
 #include "orthodyn/solvers/workspace.h"
 
@@ -147,6 +148,29 @@ TEST_P(AllocationByFactorization, RattleStepsAndForwardDynamicsAllocateNothing) 
   for (int n = 0; n < 20; ++n) CalcForwardDynamics(model, s, &ws);
   EXPECT_EQ(HeapAllocations() - before, 0);
   EXPECT_GT(rattle.stats().steps, 200);
+}
+
+// Generalized-α's Newton iteration factors at every iterate and keeps its acceleration history in
+// buffers sized at construction.
+TEST_P(AllocationByFactorization, GeneralizedAlphaStepsAllocateNothing) {
+  const Model model = BusyChain();
+  const JointSpace space(model);
+  State s(model);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(space.num_positions(), 0.1);
+  space.SetState(q, Eigen::VectorXd::Constant(space.num_velocities(), 0.2), &s);
+  WorkspaceOptions options;
+  options.schur_factorization = GetParam();
+  GeneralizedAlphaOptions method;
+  method.track_energy = true;
+  GeneralizedAlpha integrator(model, method, options);
+  ASSERT_EQ(integrator.workspace().schur_factorization(), GetParam());
+  const Eigen::VectorXd effort = Eigen::VectorXd::Constant(model.num_coordinates(), 0.01);
+  integrator.Step(&s, 1e-3, &effort);  // the first step sizes CHOLMOD's own workspaces
+  const long before = HeapAllocations();
+  for (int n = 0; n < 200; ++n) integrator.Step(&s, 1e-3, &effort);
+  EXPECT_EQ(HeapAllocations() - before, 0);
+  EXPECT_EQ(integrator.stats().steps, 201);
+  EXPECT_GT(model.num_compliant_rows(), 0);  // the compliant rows' path is the one exercised
 }
 
 INSTANTIATE_TEST_SUITE_P(Schur, AllocationByFactorization,

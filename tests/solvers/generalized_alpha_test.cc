@@ -14,12 +14,15 @@
 #include "orthodyn/core/joint_space.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
+#include "orthodyn/io/urdf_coordinates.h"
+#include "orthodyn/io/urdf_loader.h"
 #include "orthodyn/joints/registry.h"
 #include "orthodyn/solvers/joint_inputs.h"
 #include "orthodyn/solvers/kkt_structure.h"
 #include "orthodyn/solvers/rattle.h"
 #include "orthodyn/solvers/tangent_kkt_solver.h"
 #include "testing/scenes.h"
+#include "testing/shared_robots.h"
 
 namespace orthodyn {
 namespace {
@@ -61,11 +64,11 @@ State SwingingPendulum(const Model& model) {
   return s;
 }
 
-struct Trajectory {
+struct EndPoint {
   Eigen::VectorXd x, xdot;
 };
 
-Trajectory RunTo(Integrator* integrator, State s, double t_end, double h) {
+EndPoint RunTo(Integrator* integrator, State s, double t_end, double h) {
   const long steps = std::lround(t_end / h);
   for (long n = 0; n < steps; ++n) integrator->Step(&s, h);
   EXPECT_NEAR(s.t, t_end, 1e-9);
@@ -83,11 +86,11 @@ TEST(GeneralizedAlpha, ConvergesAtOrderTwo) {
   const double t_end = 1.0;
   const std::vector<double> steps = {4e-3, 2e-3, 1e-3, 5e-4};
   Rattle rattle(model);
-  const Trajectory reference = RunTo(&rattle, start, t_end, steps.back() / 64);
+  const EndPoint reference = RunTo(&rattle, start, t_end, steps.back() / 64);
   std::vector<double> x_errors, xdot_errors;
   for (double h : steps) {
     GeneralizedAlpha integrator(model);
-    const Trajectory run = RunTo(&integrator, start, t_end, h);
+    const EndPoint run = RunTo(&integrator, start, t_end, h);
     x_errors.push_back((run.x - reference.x).cwiseAbs().maxCoeff());
     xdot_errors.push_back((run.xdot - reference.xdot).cwiseAbs().maxCoeff());
     std::printf(
@@ -107,6 +110,359 @@ TEST(GeneralizedAlpha, ConvergesAtOrderTwo) {
     EXPECT_NEAR(x_order, 2.0, 0.15) << "x, h = " << steps[i - 1] << " → " << steps[i];
     EXPECT_NEAR(xdot_order, 2.0, 0.15) << "ẋ, h = " << steps[i - 1] << " → " << steps[i];
   }
+}
+
+// The stiff chain of compliant_rows_test.cc: kChainBodies bodies of mass m hanging from the world
+// by prismatic joints along z, each joint a compliant spring-damper (k, d) at rest length 0.
+constexpr int kChainBodies = 10;
+
+Model CompliantSpringChain(double k, double d, double m) {
+  ModelBuilder builder;
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  BodyIndex parent = kWorld;
+  for (int i = 0; i < kChainBodies; ++i) {
+    const BodyIndex body = builder.AddBody(
+        Body("b" + std::to_string(i), m, Vec3::Zero(), Vec3::Constant(0.01 * m).asDiagonal()));
+    JointSpec spec;
+    spec.name = "slider" + std::to_string(i);
+    spec.type = "prismatic";
+    spec.bodies = {parent, body};
+    spec.X_PJ.col(3) = Vec3(0, 0, -1.0);
+    spec.axis = Vec3::UnitZ();
+    const JointIndex joint = builder.AddJoint(registry.Create(spec));
+    builder.AddForceElement(std::make_unique<JointSpringDamper>("spring" + std::to_string(i), joint,
+                                                                k, d, Eigen::VectorXd::Zero(1),
+                                                                ForcePath::kCompliant));
+    parent = body;
+  }
+  builder.SetGravity(Vec3(0, 0, -9.81));
+  return std::move(builder).Build();
+}
+
+// Every spring stretched by 1 cm, at rest.
+State StretchedAtRest(const Model& model) {
+  const JointSpace space(model);
+  State state(model);
+  space.SetState(Eigen::VectorXd::Constant(space.num_positions(), 0.01),
+                 Eigen::VectorXd::Zero(space.num_velocities()), &state);
+  return state;
+}
+
+// Kinetic energy plus every element's potential (gravity's and the springs', also of a
+// spring-damper): the energy that the dampers can only take away.
+double MechanicalEnergy(const Model& model, const State& state) {
+  double E = KineticEnergy(model, state);
+  for (const auto& element : model.force_elements()) E += element->PotentialEnergy(model, state);
+  return E;
+}
+
+// The chain is linear with proportional damping, so it splits into modes m q̈ + d_i q̇ + k_i q = 0
+// (gravity only shifts the rest point), each started at rest. On such a mode the step map's
+// eigenvalues lie in the closed unit disc for all h² k/m, h d/m and ρ∞, and from rest with the
+// start of generalized_alpha.h (ẍ_0 from the step's own matrix) the energy of the mode never rises
+// above its initial value (checked on a grid of h² k/m from 1e-10 to 1e7, h d/m from 0 to 1e5, ρ∞
+// from 0 to 1: the largest rise was 4e-14 relative, round-off). So E stays at or below E₀ up to
+// the round-off of evaluating it: a sum of terms of size |E₀| and the springs' ½ k q², each
+// rounded, over 10⁴ steps, a relative 1e-10 is a thousandfold margin on 1e4 · ε.
+void ExpectNoEnergyGain(const Model& model, const std::string& what) {
+  State state = StretchedAtRest(model);
+  const double E0 = MechanicalEnergy(model, state);
+  double scale = std::abs(E0);
+  for (const auto& element : model.force_elements()) {
+    scale += std::abs(element->PotentialEnergy(model, state));
+  }
+  GeneralizedAlpha integrator(model);
+  double largest = E0;
+  for (int n = 0; n < 10000; ++n) {
+    integrator.Step(&state, 1e-3);
+    ASSERT_TRUE(state.x.allFinite() && state.xdot.allFinite()) << what << " at step " << n;
+    largest = std::max(largest, MechanicalEnergy(model, state));
+  }
+  const IntegratorStats& stats = integrator.stats();
+  std::printf(
+      "%s: E₀ = %.6g, max E − E₀ = %.3g (%.3g of the scale), E_end − E₀ = %.3g, max |Φ| = "
+      "%.3g; Newton iterations per step %.2f, factorizations per step %.2f\n",
+      what.c_str(), E0, largest - E0, (largest - E0) / scale, MechanicalEnergy(model, state) - E0,
+      stats.max_position_residual,
+      static_cast<double>(stats.newton_iterations) / static_cast<double>(stats.steps),
+      static_cast<double>(stats.numeric_factorizations) / static_cast<double>(stats.steps));
+  EXPECT_NEAR(state.t, 10.0, 1e-9);
+  EXPECT_EQ(stats.rejected_steps, 0) << what;
+  EXPECT_LE(stats.max_position_residual, 1e-10) << what;
+  EXPECT_LE(largest - E0, 1e-10 * scale) << what << ": E₀ = " << E0;
+}
+
+class GeneralizedAlphaStiffChain : public ::testing::TestWithParam<double> {};
+
+TEST_P(GeneralizedAlphaStiffChain, CompliantSpringsAreStableAtOneMillisecond) {
+  const double k = GetParam();
+  ExpectNoEnergyGain(CompliantSpringChain(k, 0.0, 1.0),
+                     ("springs, k = " + std::to_string(k)).c_str());
+}
+
+TEST_P(GeneralizedAlphaStiffChain, CompliantDampersOnOneGramBodiesAreStable) {
+  // h d / m = 1e4.
+  const double k = GetParam();
+  ExpectNoEnergyGain(CompliantSpringChain(k, 1e4, 1e-3),
+                     "spring-dampers, k = " + std::to_string(k));
+}
+
+INSTANTIATE_TEST_SUITE_P(Stiffness, GeneralizedAlphaStiffChain,
+                         ::testing::Values(1e2, 1e4, 1e6, 1e8, 1e9));
+
+// The constraint residuals at the state itself, independently of the integrator's own account:
+// max |Φ| over the orthonormality and joint rows, and max |G ẋ| over the same rows (for the
+// orthonormality rows, the entries of RᵀṘ + ṘᵀR).
+struct Residuals {
+  double position = 0.0, velocity = 0.0;
+};
+
+Residuals ConstraintResiduals(const Model& model, const State& s) {
+  JointInputs inputs(model);
+  inputs.Bind(s.x, &s.xdot, s.t, &s.reference_positions);
+  Eigen::VectorXd phi_orth(kOrthonormalityRows * model.num_bodies());
+  Eigen::VectorXd phi_joint(model.num_joint_rows());
+  CalcOrthonormalityResiduals(s.x, phi_orth);
+  CalcJointResiduals(model, inputs, phi_joint);
+  TangentKktSolver kkt(model, MakeKktStructure(model));
+  kkt.Factorize(s.x, inputs, s.t);
+  Eigen::VectorXd g_xdot(model.num_joint_rows());
+  kkt.MultiplyJointJacobian(s.xdot, g_xdot);
+  Residuals r;
+  r.position = std::max(phi_orth.cwiseAbs().maxCoeff(), phi_joint.cwiseAbs().maxCoeff());
+  r.velocity = g_xdot.cwiseAbs().maxCoeff();
+  for (int b = 0; b < model.num_bodies(); ++b) {
+    const Mat3 W = s.R(BodyIndex(b)).transpose() * s.Xdot(BodyIndex(b)).leftCols<3>();
+    r.velocity = std::max(r.velocity, (W + W.transpose()).cwiseAbs().maxCoeff());
+  }
+  return r;
+}
+
+// Newton stops at a few round-off floors, ε (|G_i| |x| + max(1, |x|)) per row, a few times 1e-16
+// for these scenes of unit size; the projection leaves |G ẋ| at the solve's round-off,
+// cond · ε |ẋ|. 1e-12 times the scale (max(1, |x|) and max(1, |ẋ|)) leaves a factor 100 on a
+// condition number of 100.
+void ExpectConstraintsHold(const Model& model, State s, double h, int steps, const char* what) {
+  GeneralizedAlpha integrator(model);
+  double worst_position = 0.0, worst_velocity = 0.0;
+  for (int n = 0; n < steps; ++n) {
+    integrator.Step(&s, h);
+    const Residuals r = ConstraintResiduals(model, s);
+    const double x_scale = std::max(1.0, s.x.cwiseAbs().maxCoeff());
+    const double xdot_scale = std::max(1.0, s.xdot.cwiseAbs().maxCoeff());
+    ASSERT_LE(r.position, 1e-12 * x_scale) << what << " at step " << n;
+    ASSERT_LE(r.velocity, 1e-12 * xdot_scale) << what << " at step " << n;
+    worst_position = std::max(worst_position, r.position / x_scale);
+    worst_velocity = std::max(worst_velocity, r.velocity / xdot_scale);
+  }
+  const IntegratorStats& stats = integrator.stats();
+  std::printf(
+      "%s: max |Φ| / scale = %.3g (%.1f ε), max |G ẋ| / scale = %.3g (%.1f ε); Newton "
+      "iterations per step %.2f, factorizations per step %.2f\n",
+      what, worst_position, worst_position / kEpsilon, worst_velocity, worst_velocity / kEpsilon,
+      static_cast<double>(stats.newton_iterations) / static_cast<double>(stats.steps),
+      static_cast<double>(stats.numeric_factorizations) / static_cast<double>(stats.steps));
+  EXPECT_EQ(stats.steps, steps);
+  EXPECT_EQ(stats.rejected_steps, 0);
+  EXPECT_LE(stats.max_position_residual, 1e-12 * std::max(1.0, s.x.cwiseAbs().maxCoeff()));
+}
+
+TEST(GeneralizedAlpha, ConstraintsHoldAfterEveryStepOfASpinningTop) {
+  const Model model = testing::HeavyTop();
+  ExpectConstraintsHold(model, testing::SpinningTop(model), 1e-3, 2000, "heavy top");
+}
+
+TEST(GeneralizedAlpha, ConstraintsHoldAfterEveryStepOfASpatialPendulum) {
+  const Model model = SpatialPendulum(3);
+  ExpectConstraintsHold(model, SwingingPendulum(model), 1e-3, 2000, "3-link pendulum");
+}
+
+// A step the iteration cannot converge on (the top turns 10 rad in it, and the iteration may
+// take only 3 steps), with no halving allowed: Step throws with the time and the element, and
+// leaves the state exactly as it was.
+TEST(GeneralizedAlpha, AFailedStepThrowsWithTheTimeAndTheElementAndLeavesTheState) {
+  const Model model = testing::HeavyTop();
+  State s = testing::SpinningTop(model);
+  GeneralizedAlphaOptions options;
+  options.max_newton_iterations = 3;
+  GeneralizedAlpha integrator(model, options);
+  IntegratorOptions policy;
+  policy.max_step_halvings = 0;
+  integrator.set_options(policy);
+  s.t = 0.25;
+  const State before = s;
+  try {
+    integrator.Step(&s, 0.5);
+    FAIL() << "expected a NumericalError";
+  } catch (const NumericalError& e) {
+    std::printf("%s\n", e.what());
+    EXPECT_THAT(e.what(), HasSubstr("t = 0.25: generalized-α: "));
+    EXPECT_FALSE(e.element().empty());
+    EXPECT_THAT(e.what(), HasSubstr(e.element()));
+    EXPECT_THAT(e.element(), HasSubstr("top"));
+    EXPECT_DOUBLE_EQ(e.time(), 0.25);
+    EXPECT_GE(e.iterations(), 1);
+  }
+  EXPECT_EQ(s.t, before.t);
+  EXPECT_EQ(s.x, before.x);
+  EXPECT_EQ(s.xdot, before.xdot);
+  EXPECT_EQ(s.reference_positions, before.reference_positions);
+  EXPECT_EQ(integrator.stats().rejected_steps, 1);
+  EXPECT_EQ(integrator.stats().rejected_newton, 1);
+  // With the default iteration limit and halving, the same step goes through in smaller ones.
+  GeneralizedAlpha patient(model);
+  patient.Step(&s, 0.5);
+  EXPECT_DOUBLE_EQ(s.t, 0.75);
+  EXPECT_TRUE(s.x.allFinite() && s.xdot.allFinite());
+  EXPECT_GE(patient.stats().rejected_steps, 1);
+  std::printf("the step of 0.5 s in halves: %lld steps, %lld rejected\n",
+              static_cast<long long>(patient.stats().steps),
+              static_cast<long long>(patient.stats().rejected_steps));
+}
+
+// The stored a_n approximates ẍ(t_n + (α_m − α_f) h), so a step of another size must rescale its
+// offset from ẍ_n (generalized_alpha.h); without that every change of h costs an O(h) error in a
+// and the method falls to first order (measured: order 0.95 at ρ∞ = 0.2, where α_m − α_f = −0.5).
+// Steps that cycle through h, h/2, h/2 converge at order 2, in x and ẋ.
+TEST(GeneralizedAlpha, ChangingStepsConvergeAtOrderTwo) {
+  const Model model = SpatialPendulum(2);
+  const State start = SwingingPendulum(model);
+  Rattle rattle(model);
+  const EndPoint reference = RunTo(&rattle, start, 1.0, 5e-4 / 64);
+  GeneralizedAlphaOptions options;
+  options.rho_infinity = 0.2;
+  double last_x = 0.0, last_xdot = 0.0;
+  for (double h : {4e-3, 2e-3, 1e-3, 5e-4}) {
+    GeneralizedAlpha integrator(model, options);
+    State s = start;
+    for (long cycle = 0; cycle < std::lround(0.5 / h); ++cycle) {
+      integrator.Step(&s, h);
+      integrator.Step(&s, 0.5 * h);
+      integrator.Step(&s, 0.5 * h);
+    }
+    ASSERT_NEAR(s.t, 1.0, 1e-9);
+    const double e_x = (s.x - reference.x).cwiseAbs().maxCoeff();
+    const double e_xdot = (s.xdot - reference.xdot).cwiseAbs().maxCoeff();
+    if (last_x > 0.0) {
+      std::printf("h = %g: order %.3f in x, %.3f in ẋ\n", h, std::log2(last_x / e_x),
+                  std::log2(last_xdot / e_xdot));
+      EXPECT_NEAR(std::log2(last_x / e_x), 2.0, 0.15) << "x, h = " << h;
+      EXPECT_NEAR(std::log2(last_xdot / e_xdot), 2.0, 0.15) << "ẋ, h = " << h;
+    }
+    last_x = e_x;
+    last_xdot = e_xdot;
+  }
+}
+
+// Real robots from a pose, falling under gravity for 1 s: the UR5 (no joint dampers) and the
+// Panda (URDF damping, so compliant rows). At 1 ms and 0.5 ms against RATTLE at 1/32 ms the error
+// falls at order 2; the cost per step is printed.
+class GeneralizedAlphaRobot : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(GeneralizedAlphaRobot, ConvergesAtOrderTwoFromAPose) {
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  const UrdfModel robot = LoadUrdfFile(testing::kSharedRobots / GetParam(), registry);
+  const Model& model = robot.model;
+  const JointSpace space(model);
+  const UrdfJointMap map(robot, space);  // mimic followers placed from their leaders
+  const auto n = static_cast<Eigen::Index>(robot.joint_names.size());
+  State start(model);
+  space.SetState(map.ToSpacePositions(Eigen::VectorXd::LinSpaced(n, -0.6, 0.9)),
+                 map.ToSpaceVelocities(Eigen::VectorXd::LinSpaced(n, 0.5, -0.5)), &start);
+  const double t_end = 1.0;
+  Rattle rattle(model);
+  const EndPoint reference = RunTo(&rattle, start, t_end, 1e-3 / 32);
+  std::vector<double> errors;
+  for (double h : {2e-3, 1e-3, 5e-4}) {
+    GeneralizedAlpha integrator(model);
+    const EndPoint run = RunTo(&integrator, start, t_end, h);
+    errors.push_back((run.x - reference.x).cwiseAbs().maxCoeff());
+    const IntegratorStats& stats = integrator.stats();
+    std::printf(
+        "%s (%d bodies, %d compliant rows), h = %g: |e_x| = %.3e, Newton iterations per "
+        "step %.2f, factorizations per step %.2f, rejected %lld\n",
+        GetParam(), model.num_bodies(), model.num_compliant_rows(), h, errors.back(),
+        static_cast<double>(stats.newton_iterations) / static_cast<double>(stats.steps),
+        static_cast<double>(stats.numeric_factorizations) / static_cast<double>(stats.steps),
+        static_cast<long long>(stats.rejected_steps));
+  }
+  for (size_t i = 1; i < errors.size(); ++i) {
+    const double order = std::log2(errors[i - 1] / errors[i]);
+    std::printf("%s: order %.3f\n", GetParam(), order);
+    EXPECT_NEAR(order, 2.0, 0.15) << GetParam() << ", pair " << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedRobots, GeneralizedAlphaRobot,
+                         ::testing::Values("ur5_robot.urdf", "panda.urdf"));
+
+TEST(GeneralizedAlpha, IsMadeByName) {
+  const Model model = testing::HeavyTop();
+  EXPECT_THAT(IntegratorNames(), ::testing::Contains("generalized-alpha"));
+  const std::unique_ptr<Integrator> integrator = MakeIntegrator("generalized-alpha", model);
+  EXPECT_EQ(integrator->name(), "generalized-alpha");
+  EXPECT_STREQ(integrator->label(), "generalized-α");
+  EXPECT_EQ(integrator->order(), 2);
+  State s = testing::SpinningTop(model);
+  integrator->Advance(&s, 0.01, 1e-3);
+  EXPECT_EQ(integrator->stats().steps, 10);
+}
+
+TEST(GeneralizedAlpha, RejectsOptionsOutsideTheirRange) {
+  const Model model = testing::HeavyTop();
+  GeneralizedAlphaOptions options;
+  options.rho_infinity = 1.5;
+  EXPECT_THAT([&] { GeneralizedAlpha integrator(model, options); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("rho_infinity must be in [0, 1], got 1.5")));
+  options = {};
+  options.max_newton_iterations = 0;
+  EXPECT_THROW(GeneralizedAlpha(model, options), std::invalid_argument);
+  options = {};
+  options.newton_tolerance = 0.0;
+  EXPECT_THROW(GeneralizedAlpha(model, options), std::invalid_argument);
+}
+
+// A run after Restart() does not depend on the run before it: its first step starts again from
+// forward dynamics, exactly as a fresh integrator's does, even from the state the last run ended
+// in (whose stored accelerations would otherwise continue that run).
+TEST(GeneralizedAlpha, RestartStartsANewRun) {
+  const Model model = SpatialPendulum(3);
+  State a = SwingingPendulum(model);
+  GeneralizedAlpha reused(model), fresh(model);
+  for (int n = 0; n < 5; ++n) reused.Step(&a, 1e-3);
+  State b = a;
+  reused.Restart();
+  EXPECT_EQ(reused.stats().steps, 0);
+  for (int n = 0; n < 3; ++n) {
+    reused.Step(&a, 1e-3);
+    fresh.Step(&b, 1e-3);
+  }
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.xdot, b.xdot);
+  EXPECT_EQ(reused.stats().numeric_factorizations, fresh.stats().numeric_factorizations);
+  EXPECT_EQ(reused.stats().newton_iterations, fresh.stats().newton_iterations);
+}
+
+// Energy is tracked when asked: the largest |E − E₀| over the steps, E₀ at the run's start.
+TEST(GeneralizedAlpha, TracksTheEnergyError) {
+  const Model model = testing::HeavyTop();
+  State s = testing::SpinningTop(model);
+  const double E0 = *TotalEnergy(model, s);
+  GeneralizedAlphaOptions options;
+  options.track_energy = true;
+  GeneralizedAlpha integrator(model, options);
+  double largest = 0.0;
+  for (int n = 0; n < 1000; ++n) {
+    integrator.Step(&s, 1e-3);
+    largest = std::max(largest, std::abs(*TotalEnergy(model, s) - E0));
+  }
+  const IntegratorStats& stats = integrator.stats();
+  ASSERT_TRUE(stats.energy_defined);
+  EXPECT_EQ(stats.initial_energy, E0);
+  EXPECT_EQ(stats.max_energy_error, largest);
+  std::printf("heavy top, 1 s at 1 ms: max |E − E₀| = %.3g of E₀ = %.6g\n", largest, E0);
 }
 
 }  // namespace
