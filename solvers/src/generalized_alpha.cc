@@ -163,11 +163,11 @@ void GeneralizedAlpha::StartStep(const State& state, double h, const Eigen::Vect
   // A fresh start: ẍ_0 from the step's own KKT matrix at x_0, i.e. forward dynamics with the
   // compliant forces as the step linearizes them, λ = −k g − d ġ − (k β' + d γ') (G ẍ + Ġ ẋ).
   // For an element the step resolves this is the exact ẍ_0 to O(h d / m + h² k / m), which the
-  // start tolerates (a_0 = ẍ_0 is itself O(h) from the ẍ(Δ h) the method carries). For one it
-  // does not, the exact ẍ_0 is an impulse the step cannot follow: started from it, the step
-  // overshoots (linear analysis, ρ∞ = 0.9: a chain stretched at rest with h d / m = 1e4 gains
-  // energy ×1e3), while from this ẍ_0 no mode started at rest gains energy for any h² k / m,
-  // h d / m and ρ∞.
+  // start tolerates (a_0 = ẍ_0 is itself O(h) from the ẍ(t_0 + (α_m − α_f) h) the method
+  // carries). For one it does not, the exact ẍ_0 is an impulse the step cannot follow: started
+  // from it, the step overshoots (the chain of 1 g bodies stretched at rest, h d / m = 1e4,
+  // k = 1e9, ρ∞ = 0.9, gains energy ×600), while from this ẍ_0 no linear mode started at rest
+  // gains energy, for any h² k / m, h d / m and ρ∞ (checked on a grid of the three).
   ws.inputs.Bind(state.x, &state.xdot, state.t, &state.reference_positions);
   ws.kkt.Factorize(state.x, ws.inputs, state.t);
   ws.x_factored = state.x;
@@ -267,10 +267,14 @@ bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* ex
   // A start that cannot be factored is the caller's state: no smaller step helps, so it throws.
   StartStep(*state, h, extra_force);
   if (!xddot_.allFinite()) {
+    Eigen::Index first = 0;
+    while (first < xddot_.size() && std::isfinite(xddot_(first))) ++first;
     failure->kind = StepFailure::Kind::kNotFinite;
     failure->t = t;
-    failure->element = "the initial accelerations";
-    failure->what = "forward dynamics at the start of the run gave non-finite accelerations";
+    failure->element = model.BodyLabel(BodyIndex(static_cast<int>(first / kBodyCoords)));
+    failure->what =
+        fmt::format("the accelerations at the start of the step are not finite (first at {})",
+                    failure->element);
     return false;
   }
 

@@ -354,6 +354,44 @@ TEST(GeneralizedAlpha, ChangingStepsConvergeAtOrderTwo) {
   }
 }
 
+// A thin rod (a zero principal moment, so the solver takes the augmented path, which has no
+// compliant rows) on a hinge with a torsion spring: the spring, on the compliant path by default,
+// must then act as an explicit force. Without gravity the motion is q(t) = q₀ cos(ω t),
+// ω² = k / (m L² / 3); the error at t = 1 s falls at order 2.
+TEST(GeneralizedAlpha, CompliantElementsAreForcesOnTheAugmentedPath) {
+  ModelBuilder builder;
+  const double m = 0.7, L = 1.3, k = 5.0, q0 = 0.5;
+  const BodyIndex rod = builder.AddBody(
+      Body("rod", m, Vec3(L / 2, 0, 0), Vec3(0.0, m * L * L / 12, m * L * L / 12).asDiagonal()));
+  JointSpec spec;
+  spec.name = "hinge";
+  spec.type = "revolute";
+  spec.bodies = {kWorld, rod};
+  const JointIndex hinge = builder.AddJoint(JointRegistry::WithBuiltins().Create(spec));
+  builder.AddForceElement(
+      std::make_unique<JointSpringDamper>("spring", hinge, k, 0.0, Eigen::VectorXd::Zero(1)));
+  const Model model = std::move(builder).Build();
+  ASSERT_EQ(model.num_compliant_groups(), 1);
+  const JointSpace space(model);
+  State start(model);
+  space.SetState(Eigen::VectorXd::Constant(1, q0), Eigen::VectorXd::Zero(1), &start);
+  const double omega = std::sqrt(k / (m * L * L / 3));
+  std::vector<double> errors;
+  for (double h : {2e-3, 1e-3, 5e-4}) {
+    GeneralizedAlpha integrator(model);
+    ASSERT_THAT(integrator.workspace().solver_method(), HasSubstr("augmented"));
+    State s = start;
+    integrator.Advance(&s, 1.0, h);
+    Eigen::VectorXd q;
+    space.GetPositions(s, &q);
+    errors.push_back(std::abs(q(0) - q0 * std::cos(omega * s.t)));
+  }
+  for (size_t i = 1; i < errors.size(); ++i) {
+    EXPECT_NEAR(std::log2(errors[i - 1] / errors[i]), 2.0, 0.15) << "pair " << i;
+  }
+  EXPECT_LT(errors.back(), 1e-3 * q0);  // and the spring acted: q went through −0.46
+}
+
 // Real robots from a pose, falling under gravity for 1 s: the UR5 (no joint dampers) and the
 // Panda (URDF damping, so compliant rows). At 1 ms and 0.5 ms against RATTLE at 1/32 ms the error
 // falls at order 2; the cost per step is printed.

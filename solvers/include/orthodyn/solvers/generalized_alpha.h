@@ -50,7 +50,10 @@ struct GeneralizedAlphaOptions {
 /// the dynamics M ẍ_{n+1} = f(x_{n+1}, ẋ_{n+1}, t_{n+1}) + Gᵀλ and the position constraints
 /// Φ(x_{n+1}) = 0 (orthonormality and joints); so dx_{n+1}/dẍ_{n+1} = β' = h² β (1 − α_f) /
 /// (1 − α_m) and dẋ_{n+1}/dẍ_{n+1} = γ' = h γ (1 − α_f) / (1 − α_m). The first step of a run
-/// starts from ẍ_0 of forward dynamics and a_0 = ẍ_0.
+/// starts from a_0 = ẍ_0, with ẍ_0 from forward dynamics in which the compliant elements' forces
+/// are those the step itself would apply (below): for an element the step resolves that is the
+/// exact ẍ_0 to O(h d/m + h² k/m), for one it does not it keeps the step from overshooting (from
+/// the exact ẍ_0, a chain of 1 g bodies stretched at rest with h d/m = 1e4 gains energy ×600).
 ///
 /// Each Newton iteration factors the KKT matrix at the iterate x^k and solves
 ///   M u − G(x^k)ᵀ λ = f(x^k, ẋ^k) + extra,   G(x^k) u = G(x^k) ẍ^k − Φ(x^k) / β'
@@ -66,7 +69,10 @@ struct GeneralizedAlphaOptions {
 /// g(x) of the same system with the force λ = −k g − d ġ at t_{n+1}; linearized in ẍ_{n+1},
 /// G u + D λ = G ẍ^k − D (k g^k + d ġ^k) with D = 1 / (k β' + d γ'), exact for a linear element,
 /// so a stiff element costs a positive diagonal instead of a step limit (linear analysis: every
-/// eigenvalue of the step map in the closed unit disc for all h²k and h d).
+/// eigenvalue of the step map in the closed unit disc for all h²k and h d, and no energy gain
+/// for a mode started at rest; one started with a velocity in a mode the step does not resolve
+/// can gain energy transiently, as with any generalized-α start). Where the solver has no
+/// compliant rows (the augmented path) those elements are explicit forces.
 ///
 /// The stored a_n approximates ẍ(t_n + (α_m − α_f) h) (Arnold & Brüls), so a step of another
 /// size h' starts from ẍ_n + (h'/h) (a_n − ẍ_n); the history is kept for a step that continues
