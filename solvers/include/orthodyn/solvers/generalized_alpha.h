@@ -22,8 +22,9 @@ class Model;
 /// floors.
 struct GeneralizedAlphaOptions {
   /// The spectral radius of the step at infinite h ω, in [0, 1]: 1 keeps every mode (no
-  /// numerical damping), smaller values damp the modes the step does not resolve; the modes it
-  /// does resolve (h ω ≪ 1) are damped by O((h ω)³) per step whatever ρ∞ is.
+  /// numerical damping), smaller values damp the modes the step does not resolve; a mode it
+  /// does resolve (h ω ≪ 1) loses only O((h ω)⁴) of its amplitude per step (at ρ∞ = 0.9,
+  /// 7e-13 at h ω = 0.01; at ρ∞ = 0, 5e-9).
   double rho_infinity = 0.9;
   /// Converged when every constraint row and the last change of x are within this many round-off
   /// floors (above).
