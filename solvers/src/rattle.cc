@@ -62,6 +62,9 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
         velocity_dependent_forces_ || (!solved_for && elements[i]->depends_on_velocity());
   }
   if (!velocity_dependent_forces_) end_force_.setZero(model.num_coordinates());
+  // Without compliant rows in the structure (the augmented path) those elements stay forces.
+  force_selection_ =
+      structure.compliant_rows ? ForceSelection::kExplicitOnly : ForceSelection::kAll;
   num_joint_rows_ = structure.num_joint_rows;
   num_compliant_rows_ = structure.num_rows - structure.num_joint_rows;
   n_c_groups_ = structure.num_groups - model.num_joints();
@@ -205,7 +208,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   if (reuse_force) {
     ws.f = end_force_;
   } else {
-    CalcGeneralizedForces(model, *state, ws.f, ForceSelection::kExplicitOnly);
+    CalcGeneralizedForces(model, *state, ws.f, force_selection_);
   }
   if (extra_force != nullptr) ws.f += *extra_force;
   MultiplyMassMatrix(model, state->xdot, ws.rhs);
@@ -354,7 +357,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     return false;
   }
   ws.inputs.Bind(state->x, &state->xdot, state->t, &state->reference_positions);
-  CalcGeneralizedForces(model, *state, ws.f, ForceSelection::kExplicitOnly);
+  CalcGeneralizedForces(model, *state, ws.f, force_selection_);
   if (!velocity_dependent_forces_) {
     end_force_ = ws.f;
     end_force_t_ = state->t;

@@ -55,13 +55,21 @@ State Stretched(const Model& model) {
 
 class StiffChain : public ::testing::TestWithParam<double> {};
 
+// Kinetic energy plus every element's potential (gravity, ½ k q²); dampers have none, and with
+// them TotalEnergy is undefined, but this stored energy still may only fall.
+double StoredEnergy(const Model& model, const State& state) {
+  double E = KineticEnergy(model, state);
+  for (const auto& element : model.force_elements()) E += element->PotentialEnergy(model, state);
+  return E;
+}
+
 // Every compliant step is a contraction of the linear step map (rattle.h): the energy of this
 // linear chain never grows, so E stays at or below E₀ up to the round-off of evaluating it (a sum
 // of terms of size |E₀| and the springs' ½ k q², each rounded, over 10⁴ steps: a relative 1e-10
 // is a thousandfold margin on 1e4 · ε).
 void ExpectStableRun(const Model& model, const char* what) {
   State state = Stretched(model);
-  const double E0 = *TotalEnergy(model, state);
+  const double E0 = StoredEnergy(model, state);
   double scale = std::abs(E0);
   for (const auto& element : model.force_elements()) {
     scale += std::abs(element->PotentialEnergy(model, state));
@@ -71,7 +79,7 @@ void ExpectStableRun(const Model& model, const char* what) {
   for (int n = 0; n < 10000; ++n) {
     rattle.Step(&state, kStep);
     ASSERT_TRUE(state.x.allFinite() && state.xdot.allFinite()) << what << " at step " << n;
-    if (n % 100 == 99) largest = std::max(largest, *TotalEnergy(model, state));
+    if (n % 100 == 99) largest = std::max(largest, StoredEnergy(model, state));
   }
   EXPECT_NEAR(state.t, 10.0, 1e-9);
   EXPECT_EQ(rattle.stats().rejected_steps, 0) << what;

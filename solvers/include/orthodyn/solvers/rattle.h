@@ -3,6 +3,7 @@
 #include <string>
 
 #include "orthodyn/export.h"
+#include "orthodyn/solvers/forward_dynamics.h"
 #include "orthodyn/solvers/integrator.h"
 #include "orthodyn/solvers/integrator_stats.h"
 #include "orthodyn/solvers/workspace.h"
@@ -127,6 +128,7 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   Workspace ws_;
   std::int64_t factorizations_before_run_ = 0;  // the Workspace's count when the run began
   bool velocity_dependent_forces_ = false;
+  ForceSelection force_selection_ = ForceSelection::kAll;  // which elements are forces here
   // Without velocity-dependent elements the force at the end of a step is the force at the start
   // of the next (same x and t); it is kept, with where it was evaluated, so that a step evaluates
   // the elements once.
