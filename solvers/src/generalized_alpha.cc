@@ -13,6 +13,7 @@
 #include "orthodyn/solvers/forward_dynamics.h"
 #include "orthodyn/solvers/joint_inputs.h"
 #include "solver_scratch.h"
+#include "step_residuals.h"
 
 namespace orthodyn {
 namespace {
@@ -23,18 +24,8 @@ constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 // within this many floors that has stopped falling is round-off, as in RattleOptions.
 constexpr double kStagnationFloors = 64.0;
 
-double MaxAbs(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff();
-}
-
-double OrthonormalityVelocityResidual(const State& state) {
-  double worst = 0.0;
-  for (int b = 0; b < state.num_bodies(); ++b) {
-    const Mat3 W = state.R(BodyIndex(b)).transpose() * state.Xdot(BodyIndex(b)).leftCols<3>();
-    worst = std::max(worst, (W + W.transpose()).cwiseAbs().maxCoeff());
-  }
-  return worst;
-}
+using internal::MaxAbs;
+using internal::OrthonormalityVelocityResidual;
 
 // s_orth = G_orth(x) u per body: the entries k ≤ l of Rᵀ U_R + U_Rᵀ R (the derivative of
 // RᵀR − I along u), in the order of CalcOrthonormalityResiduals.

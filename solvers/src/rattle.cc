@@ -12,6 +12,7 @@
 #include "orthodyn/core/state.h"
 #include "orthodyn/solvers/forward_dynamics.h"
 #include "solver_scratch.h"
+#include "step_residuals.h"
 
 namespace orthodyn {
 namespace {
@@ -20,18 +21,8 @@ constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 // Round-off floor of an orthonormality row r_kᵀr_l − δ_kl: ε |G_i| |x| with |G_i| |x| ≤ 2.
 constexpr double kOrthonormalityFloor = 2.0 * kEpsilon;
 
-double MaxAbs(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff();
-}
-
-double OrthonormalityVelocityResidual(const State& state) {
-  double worst = 0.0;
-  for (int b = 0; b < state.num_bodies(); ++b) {
-    const Mat3 W = state.R(BodyIndex(b)).transpose() * state.Xdot(BodyIndex(b)).leftCols<3>();
-    worst = std::max(worst, (W + W.transpose()).cwiseAbs().maxCoeff());
-  }
-  return worst;
-}
+using internal::MaxAbs;
+using internal::OrthonormalityVelocityResidual;
 
 }  // namespace
 

@@ -13,45 +13,17 @@
 #include "orthodyn/core/state.h"
 #include "orthodyn/joints/registry.h"
 #include "orthodyn/solvers/rattle.h"
+#include "testing/spring_chain.h"
 
 namespace orthodyn {
 namespace {
 
-constexpr int kBodies = 10;
+constexpr int kBodies = testing::kSpringChainBodies;
 constexpr double kStep = 1e-3;
 
-// A vertical chain of kBodies bodies of mass m hanging from the world by prismatic joints along
-// z, each joint a spring-damper (k, d) at rest length 0.
-Model SpringChain(double k, double d, double m, ForcePath path) {
-  ModelBuilder builder;
-  const JointRegistry registry = JointRegistry::WithBuiltins();
-  BodyIndex parent = kWorld;
-  for (int i = 0; i < kBodies; ++i) {
-    const BodyIndex body = builder.AddBody(
-        Body("b" + std::to_string(i), m, Vec3::Zero(), Vec3::Constant(0.01 * m).asDiagonal()));
-    JointSpec spec;
-    spec.name = "slider" + std::to_string(i);
-    spec.type = "prismatic";
-    spec.bodies = {parent, body};
-    spec.X_PJ.col(3) = Vec3(0, 0, -1.0);
-    spec.axis = Vec3::UnitZ();
-    const JointIndex joint = builder.AddJoint(registry.Create(spec));
-    builder.AddForceElement(std::make_unique<JointSpringDamper>(
-        "spring" + std::to_string(i), joint, k, d, Eigen::VectorXd::Zero(1), path));
-    parent = body;
-  }
-  builder.SetGravity(Vec3(0, 0, -9.81));
-  return std::move(builder).Build();
-}
+using testing::SpringChain;
 
-// Every spring stretched by 1 cm, at rest.
-State Stretched(const Model& model) {
-  const JointSpace space(model);
-  State state(model);
-  space.SetState(Eigen::VectorXd::Constant(space.num_positions(), 0.01),
-                 Eigen::VectorXd::Zero(space.num_velocities()), &state);
-  return state;
-}
+State Stretched(const Model& model) { return testing::StretchedSpringChain(model); }
 
 class StiffChain : public ::testing::TestWithParam<double> {};
 

@@ -26,6 +26,7 @@
 #include "orthodyn/solvers/tangent_kkt_solver.h"
 #include "testing/scenes.h"
 #include "testing/shared_robots.h"
+#include "testing/spring_chain.h"
 
 namespace orthodyn {
 namespace {
@@ -115,41 +116,12 @@ TEST(GeneralizedAlpha, ConvergesAtOrderTwo) {
   }
 }
 
-// The stiff chain of compliant_rows_test.cc: kChainBodies bodies of mass m hanging from the world
-// by prismatic joints along z, each joint a compliant spring-damper (k, d) at rest length 0.
-constexpr int kChainBodies = 10;
+// The stiff chain of compliant_rows_test.cc (testing/spring_chain.h).
+constexpr int kChainBodies = testing::kSpringChainBodies;
 
-Model CompliantSpringChain(double k, double d, double m) {
-  ModelBuilder builder;
-  const JointRegistry registry = JointRegistry::WithBuiltins();
-  BodyIndex parent = kWorld;
-  for (int i = 0; i < kChainBodies; ++i) {
-    const BodyIndex body = builder.AddBody(
-        Body("b" + std::to_string(i), m, Vec3::Zero(), Vec3::Constant(0.01 * m).asDiagonal()));
-    JointSpec spec;
-    spec.name = "slider" + std::to_string(i);
-    spec.type = "prismatic";
-    spec.bodies = {parent, body};
-    spec.X_PJ.col(3) = Vec3(0, 0, -1.0);
-    spec.axis = Vec3::UnitZ();
-    const JointIndex joint = builder.AddJoint(registry.Create(spec));
-    builder.AddForceElement(std::make_unique<JointSpringDamper>("spring" + std::to_string(i), joint,
-                                                                k, d, Eigen::VectorXd::Zero(1),
-                                                                ForcePath::kCompliant));
-    parent = body;
-  }
-  builder.SetGravity(Vec3(0, 0, -9.81));
-  return std::move(builder).Build();
-}
+Model CompliantSpringChain(double k, double d, double m) { return testing::SpringChain(k, d, m); }
 
-// Every spring stretched by 1 cm, at rest.
-State StretchedAtRest(const Model& model) {
-  const JointSpace space(model);
-  State state(model);
-  space.SetState(Eigen::VectorXd::Constant(space.num_positions(), 0.01),
-                 Eigen::VectorXd::Zero(space.num_velocities()), &state);
-  return state;
-}
+State StretchedAtRest(const Model& model) { return testing::StretchedSpringChain(model); }
 
 // Kinetic energy plus every element's potential (gravity's and the springs', also of a
 // spring-damper): the energy that the dampers can only take away.
