@@ -51,7 +51,10 @@ void PrintSummary(const SimulateArguments& args, const Robot& robot, const StepP
   std::string out;
   auto line = [&out](const std::string& text) { out += text + "\n"; };
   line(fmt::format("robot: {} ({})", robot.info().robot_name, args.robot.file));
-  line(fmt::format("integrator: {}", args.integrator));
+  line(fmt::format("integrator: {}{}", args.integrator,
+                   args.rtol > 0.0
+                       ? fmt::format(" (error control: rtol {:g}, atol {:g})", args.rtol, args.atol)
+                       : std::string()));
   line(fmt::format("base: {}", robot.floating_base() ? "floating" : "fixed"));
   if (plan.last_step == args.dt) {
     line(fmt::format("dt: {:.6g} s", args.dt));
@@ -87,10 +90,6 @@ void PrintSummary(const SimulateArguments& args, const Robot& robot, const StepP
       "error above tolerance {})",
       stats.rejected_steps, stats.rejected_newton, stats.rejected_factorization,
       stats.rejected_not_finite, stats.rejected_error));
-  line(fmt::format("integrator: {}{}", args.integrator,
-                   args.rtol > 0.0
-                       ? fmt::format(" (error control: rtol {:g}, atol {:g})", args.rtol, args.atol)
-                       : std::string()));
   line(fmt::format("integrator steps: {} (h from {:.3g} to {:.3g} s)", stats.steps, stats.min_step,
                    stats.max_step));
   if (!args.out.empty()) line(fmt::format("trajectory: {}", args.out));
