@@ -72,7 +72,6 @@ bool GeneralizedAlpha::HistoryPoint::Matches(const State& state) const {
 GeneralizedAlpha::GeneralizedAlpha(const Model& model, GeneralizedAlphaOptions options,
                                    WorkspaceOptions workspace_options)
     : Integrator(model, IntegratorOptions{}),
-      model_(&model),
       options_(Checked(options)),
       ws_(model, WithCompliantRows(model, workspace_options)),
       trial_(model) {
@@ -119,11 +118,7 @@ void GeneralizedAlpha::Restart() {
 }
 
 void GeneralizedAlpha::BeginRun(const State& state) {
-  if (options_.track_energy) {
-    const std::optional<double> E = TotalEnergy(*model_, state);
-    stats_.energy_defined = E.has_value();
-    stats_.initial_energy = E.value_or(0.0);
-  }
+  StartEnergyTracking(state, options_.track_energy);
 }
 
 std::int64_t GeneralizedAlpha::NumFactorizations() const {
@@ -131,7 +126,7 @@ std::int64_t GeneralizedAlpha::NumFactorizations() const {
 }
 
 void GeneralizedAlpha::StartStep(const State& state, double h, const Eigen::VectorXd* extra_force) {
-  const Model& model = *model_;
+  const Model& model = this->model();
   internal::SolverScratch& ws = ws_.scratch();
   const bool from_end = end_.Matches(state);
   const HistoryPoint* from = from_end ? &end_ : start_.Matches(state) ? &start_ : nullptr;
@@ -203,7 +198,7 @@ double GeneralizedAlpha::ResidualInFloors(int* worst) const {
 // Rows 0 .. 6 nb − 1 are orthonormality rows, then the joint rows, then (the change of x) the
 // coordinates.
 std::string GeneralizedAlpha::ElementOf(int worst) const {
-  const Model& model = *model_;
+  const Model& model = this->model();
   const internal::SolverScratch& ws = ws_.scratch();
   const int n_orth = static_cast<int>(ws.phi_orth.size());
   if (worst < n_orth) {
@@ -239,7 +234,7 @@ void GeneralizedAlpha::FillNewtonFailure(int iterations, double in_floors, int w
 
 bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
                                StepFailure* failure) {
-  const Model& model = *model_;
+  const Model& model = this->model();
   internal::SolverScratch& ws = ws_.scratch();
   const Eigen::Index n_j = num_joint_rows_;
   const Eigen::Index n_c = num_compliant_rows_;
@@ -452,18 +447,11 @@ bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* ex
   // No angle moves by π in one step that Newton converged on, so the new reference is unambiguous.
   if (model.num_joint_positions() > 0) UpdateReferencePositions(model, state);
   // The reference positions are part of where the step ends; a next step from here reads them.
-  ++stats_.steps;
   stats_.numeric_factorizations = NumFactorizations();
-  stats_.max_position_residual = std::max(stats_.max_position_residual, residual);
   ws.kkt.MultiplyJointJacobian(state->xdot, g_dot_);
   const double velocity_residual =
       std::max(MaxAbs(g_dot_.head(n_j)), OrthonormalityVelocityResidual(*state));
-  stats_.max_velocity_residual = std::max(stats_.max_velocity_residual, velocity_residual);
-  if (options_.track_energy && stats_.energy_defined) {
-    const double E = *TotalEnergy(model, *state);
-    stats_.max_energy_error =
-        std::max(stats_.max_energy_error, std::abs(E - stats_.initial_energy));
-  }
+  RecordStep(*state, residual, velocity_residual, options_.track_energy);
   return true;
 }
 

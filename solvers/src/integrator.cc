@@ -8,6 +8,7 @@
 
 #include "check_sizes.h"
 #include "orthodyn/core/error.h"
+#include "orthodyn/core/invariants.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
 
@@ -35,6 +36,25 @@ void Integrator::Restart() {
 }
 
 void Integrator::BeginRun(const State&) {}
+
+void Integrator::StartEnergyTracking(const State& state, bool track) {
+  if (!track) return;
+  const std::optional<double> E = TotalEnergy(*model_, state);
+  stats_.energy_defined = E.has_value();
+  stats_.initial_energy = E.value_or(0.0);
+}
+
+void Integrator::RecordStep(const State& state, double position_residual, double velocity_residual,
+                            bool track_energy) {
+  ++stats_.steps;
+  stats_.max_position_residual = std::max(stats_.max_position_residual, position_residual);
+  stats_.max_velocity_residual = std::max(stats_.max_velocity_residual, velocity_residual);
+  if (track_energy && stats_.energy_defined) {
+    const double E = *TotalEnergy(*model_, state);
+    stats_.max_energy_error =
+        std::max(stats_.max_energy_error, std::abs(E - stats_.initial_energy));
+  }
+}
 
 void Integrator::CheckStep(const State& state, double h, const Eigen::VectorXd* extra_force) {
   internal::CheckStateSizes(*model_, state, step_caller());

@@ -41,7 +41,6 @@ IntegratorOptions StepPolicy(const RattleOptions& options) {
 
 Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions workspace_options)
     : Integrator(model, StepPolicy(options)),
-      model_(&model),
       options_(options),
       ws_(model, WithCompliantRows(model, workspace_options)) {
   stats_.symbolic_analyses = ws_.num_symbolic_analyses();
@@ -110,13 +109,13 @@ void Rattle::FactorAt(const State& state, double h) {
   }
 }
 
-void Rattle::EvalCompliantRows(const State& state) {
+void Rattle::ReadCompliantRows(const State& state) {
   internal::SolverScratch& s = ws_.scratch();
+  const int first = model().num_joints();
   s.inputs.Bind(state.x, nullptr, state.t, &state.reference_positions);
-  CalcJointResiduals(*model_, s.inputs, s.phi_joint);
+  CalcRowGroupResiduals(model(), s.inputs, first, first + n_c_groups_, s.phi_joint);
   g_start_ = s.phi_joint.tail(num_compliant_rows_);
-  s.kkt.MultiplyJointJacobian(state.xdot, s.phi_joint);  // the factor is at state.x
-  gdot_start_ = s.phi_joint.tail(num_compliant_rows_);
+  s.kkt.MultiplyCompliantJacobian(state.xdot, gdot_start_);  // the factor is at state.x
 }
 
 void Rattle::RestoreStart(State* state) {
@@ -151,7 +150,7 @@ double Rattle::ResidualInFloors(int* worst_row) const {
 
 // Rows 0 .. 6 nb − 1 are orthonormality rows, then the joint rows.
 std::string Rattle::ElementOfResidualRow(int row) const {
-  const Model& model = *model_;
+  const Model& model = this->model();
   const internal::SolverScratch& s = ws_.scratch();
   const int n_orth = static_cast<int>(s.phi_orth.size());
   if (row >= n_orth) {
@@ -161,17 +160,11 @@ std::string Rattle::ElementOfResidualRow(int row) const {
   return fmt::format("body '{}' (orthonormality of R)", model.body(BodyIndex(b)).name());
 }
 
-void Rattle::BeginRun(const State& state) {
-  if (options_.track_energy) {
-    const std::optional<double> E = TotalEnergy(*model_, state);
-    stats_.energy_defined = E.has_value();
-    stats_.initial_energy = E.value_or(0.0);
-  }
-}
+void Rattle::BeginRun(const State& state) { StartEnergyTracking(state, options_.track_energy); }
 
 bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
                      StepFailure* failure) {
-  const Model& model = *model_;
+  const Model& model = this->model();
   internal::SolverScratch& ws = ws_.scratch();
   const Eigen::Index n_c = num_compliant_rows_;
   const Eigen::Index n_j = num_joint_rows_;
@@ -180,7 +173,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   const bool moved = state->x != ws.x_factored;
   // A start that cannot be factored is the caller's state: no smaller step helps, so it throws.
   if (moved || (n_c > 0 && h != compliance_h_)) FactorAt(*state, h);
-  if (n_c > 0 && moved) EvalCompliantRows(*state);
+  if (n_c > 0 && moved) ReadCompliantRows(*state);
 
   const double t = state->t;
   // Round-off floors of the joint rows (RattleOptions): ε (|G_i| |x| + max(1, max |x|)) with G
@@ -395,26 +388,13 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   correction_joint_.swap(total_joint_);
   history_ = std::min(history_ + 1, 2);
   predictor_h_ = h;
-  ++stats_.steps;
   stats_.numeric_factorizations = ws.kkt.num_factorizations() - factorizations_before_run_;
-  stats_.max_position_residual = std::max(stats_.max_position_residual, residual);
   ws.kkt.MultiplyJointJacobian(state->xdot, ws.phi_joint);
   const double velocity_residual =
       std::max(MaxAbs(ws.phi_joint.head(n_j)), OrthonormalityVelocityResidual(*state));
-  if (n_c > 0) {
-    // The next step starts from g read from the bodies at x_{n+1} (the factor is there).
-    ws.inputs.Bind(state->x, nullptr, state->t, &state->reference_positions);
-    CalcRowGroupResiduals(model, ws.inputs, model.num_joints(), model.num_joints() + n_c_groups_,
-                          ws.phi_joint);
-    g_start_ = ws.phi_joint.tail(n_c);
-    ws.kkt.MultiplyCompliantJacobian(state->xdot, gdot_start_);
-  }
-  stats_.max_velocity_residual = std::max(stats_.max_velocity_residual, velocity_residual);
-  if (options_.track_energy && stats_.energy_defined) {
-    const double E = *TotalEnergy(model, *state);
-    stats_.max_energy_error =
-        std::max(stats_.max_energy_error, std::abs(E - stats_.initial_energy));
-  }
+  // The next step starts from g read from the bodies at x_{n+1} (the factor is there).
+  if (n_c > 0) ReadCompliantRows(*state);
+  RecordStep(*state, residual, velocity_residual, options_.track_energy);
   return true;
 }
 

@@ -125,16 +125,22 @@ Model BusyChain() {
   return std::move(builder).Build();
 }
 
+// Every joint at 0.1, moving at 0.2.
+State MovingBusyChain(const Model& model) {
+  const JointSpace space(model);
+  State s(model);
+  space.SetState(Eigen::VectorXd::Constant(space.num_positions(), 0.1),
+                 Eigen::VectorXd::Constant(space.num_velocities(), 0.2), &s);
+  return s;
+}
+
 // Both factorizations of the joint rows' Schur complement (CHOLMOD and the in-house simplicial
 // one that small scenes take) keep their workspaces between calls.
 class AllocationByFactorization : public ::testing::TestWithParam<SchurFactorization> {};
 
 TEST_P(AllocationByFactorization, RattleStepsAndForwardDynamicsAllocateNothing) {
   const Model model = BusyChain();
-  const JointSpace space(model);
-  State s(model);
-  Eigen::VectorXd q = Eigen::VectorXd::Constant(space.num_positions(), 0.1);
-  space.SetState(q, Eigen::VectorXd::Constant(space.num_velocities(), 0.2), &s);
+  State s = MovingBusyChain(model);
   WorkspaceOptions options;
   options.schur_factorization = GetParam();
   Rattle rattle(model, RattleOptions{}, options);
@@ -154,10 +160,7 @@ TEST_P(AllocationByFactorization, RattleStepsAndForwardDynamicsAllocateNothing) 
 // buffers sized at construction.
 TEST_P(AllocationByFactorization, GeneralizedAlphaStepsAllocateNothing) {
   const Model model = BusyChain();
-  const JointSpace space(model);
-  State s(model);
-  Eigen::VectorXd q = Eigen::VectorXd::Constant(space.num_positions(), 0.1);
-  space.SetState(q, Eigen::VectorXd::Constant(space.num_velocities(), 0.2), &s);
+  State s = MovingBusyChain(model);
   WorkspaceOptions options;
   options.schur_factorization = GetParam();
   GeneralizedAlphaOptions method;

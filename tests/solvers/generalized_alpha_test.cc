@@ -24,6 +24,7 @@
 #include "orthodyn/solvers/kkt_structure.h"
 #include "orthodyn/solvers/rattle.h"
 #include "orthodyn/solvers/tangent_kkt_solver.h"
+#include "testing/revolute_chain.h"
 #include "testing/scenes.h"
 #include "testing/shared_robots.h"
 #include "testing/spring_chain.h"
@@ -35,29 +36,9 @@ using ::testing::HasSubstr;
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 
-// A spatial pendulum of n links hanging from the world by revolute joints whose axes alternate
-// between x and y, so that every link swings out of the plane of the one above it.
-Model SpatialPendulum(int n) {
-  const JointRegistry registry = JointRegistry::WithBuiltins();
-  ModelBuilder builder;
-  BodyIndex parent = kWorld;
-  const double L = 0.5, m = 1.0;
-  for (int i = 0; i < n; ++i) {
-    const BodyIndex link =
-        builder.AddBody(Body("link" + std::to_string(i), m, Vec3(0, 0, -L / 2),
-                             Vec3(m * L * L / 12, m * L * L / 12, 2e-3).asDiagonal()));
-    JointSpec spec;
-    spec.name = "hinge" + std::to_string(i);
-    spec.type = "revolute";
-    spec.bodies = {parent, link};
-    if (parent != kWorld) spec.X_PJ.col(3) = Vec3(0, 0, -L);
-    spec.axis = (i % 2 == 0) ? Vec3::UnitX() : Vec3::UnitY();
-    builder.AddJoint(registry.Create(spec));
-    parent = link;
-  }
-  builder.SetGravity(Vec3(0, 0, -9.81));
-  return std::move(builder).Build();
-}
+// A spatial pendulum of n links of 0.5 m and 1 kg hanging from the world by revolute joints whose
+// axes alternate between x and y, so that every link swings out of the plane of the one above it.
+Model SpatialPendulum(int n) { return testing::RevoluteChain(n, 0.5, 1.0, 2e-3); }
 
 State SwingingPendulum(const Model& model) {
   const JointSpace space(model);

@@ -12,18 +12,17 @@
 
 namespace orthodyn::testing {
 
-// A hanging chain of n revolute links (axes alternating between two directions so the chain is
-// spatial), displaced from rest. The cost per body should not grow with n: for a tree, S is the
-// joint graph and a leaf-to-root elimination makes no fill (DESIGN §3).
-inline Model RevoluteChain(int n) {
+// A hanging chain of n revolute links of length L and mass m (axial inertia `axial`), axes
+// alternating between x and y so the chain is spatial. The cost per body should not grow with n:
+// for a tree, S is the joint graph and a leaf-to-root elimination makes no fill (DESIGN §3).
+inline Model RevoluteChain(int n, double L = 0.1, double m = 0.2, double axial = 1e-5) {
   ModelBuilder builder;
   const JointRegistry registry = JointRegistry::WithBuiltins();
   BodyIndex parent = kWorld;
-  const double L = 0.1, m = 0.2;
   for (int i = 0; i < n; ++i) {
     const BodyIndex link =
         builder.AddBody(Body("link" + std::to_string(i), m, Vec3(0, 0, -L / 2),
-                             Vec3(m * L * L / 12, m * L * L / 12, 1e-5).asDiagonal()));
+                             Vec3(m * L * L / 12, m * L * L / 12, axial).asDiagonal()));
     JointSpec spec;
     spec.name = "j" + std::to_string(i);
     spec.type = "revolute";

@@ -128,7 +128,6 @@ class ORTHODYN_EXPORT GeneralizedAlpha final : public Integrator {
                          StepFailure* failure) const;
   std::int64_t NumFactorizations() const;
 
-  const Model* model_;
   GeneralizedAlphaOptions options_;
   Workspace ws_;
   std::int64_t factorizations_before_run_ = 0;

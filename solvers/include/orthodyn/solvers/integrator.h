@@ -98,6 +98,12 @@ class ORTHODYN_EXPORT Integrator {
                        StepFailure* failure) = 0;
   /// Called before the first step of a run (after the state's sizes were checked).
   virtual void BeginRun(const State& state);
+  /// The energy at the start of a run, when `track` (an output, computed only when asked).
+  void StartEnergyTracking(const State& state, bool track);
+  /// A step ended at `state`: counts it, and records its residuals and, when tracked, the
+  /// energy error.
+  void RecordStep(const State& state, double position_residual, double velocity_residual,
+                  bool track_energy);
 
   IntegratorStats stats_;
 

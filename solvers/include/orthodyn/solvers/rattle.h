@@ -115,15 +115,15 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   bool TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
                StepFailure* failure) override;
   void FactorAt(const State& state, double h);
-  /// The compliant rows' g at the state, into g_start_.
-  void EvalCompliantRows(const State& state);
+  /// The compliant rows' g and ġ at the state, into g_start_ and gdot_start_ (the factor must
+  /// be at state.x).
+  void ReadCompliantRows(const State& state);
   /// Leaves the state as the step found it after a failure past the drift.
   void RestoreStart(State* state);
   /// The worst row of the last Newton residual, in units of its round-off floor.
   double ResidualInFloors(int* worst_row) const;
   std::string ElementOfResidualRow(int row) const;
 
-  const Model* model_;
   RattleOptions options_;
   Workspace ws_;
   std::int64_t factorizations_before_run_ = 0;  // the Workspace's count when the run began
