@@ -176,7 +176,7 @@ void GeneralizedAlpha::StartStep(const State& state, double h, const Eigen::Vect
   xddot_ = step_.xddot;
 }
 
-double GeneralizedAlpha::ResidualInFloors(int* worst) const {
+double GeneralizedAlpha::ResidualInFloors(int* worst, double* rows_in_floors) const {
   const internal::SolverScratch& ws = ws_.scratch();
   const Eigen::Index n_orth = ws.phi_orth.size();
   double in_floors = -1.0;
@@ -191,6 +191,7 @@ double GeneralizedAlpha::ResidualInFloors(int* worst) const {
   for (Eigen::Index i = 0; i < num_joint_rows_; ++i) {
     consider(std::abs(ws.phi_joint(i)) / ws.phi_floor(i), n_orth + i);
   }
+  *rows_in_floors = in_floors;
   consider(change_ / change_floor_, n_orth + num_joint_rows_ + change_coordinate_);
   return in_floors;
 }
@@ -305,7 +306,8 @@ bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* ex
       residual = std::max(MaxAbs(ws.phi_orth), MaxAbs(ws.phi_joint.head(n_j)));
       two_ago = one_ago;
       one_ago = in_floors;
-      in_floors = ResidualInFloors(&worst);
+      double rows_in_floors = 0.0;
+      in_floors = ResidualInFloors(&worst, &rows_in_floors);
       if (in_floors <= options_.newton_tolerance) break;
       if (iterations >= 2 && one_ago > 1e3 * kStagnationFloors) {
         contraction = std::max(contraction, std::min(in_floors / one_ago, 0.99));
@@ -314,6 +316,15 @@ bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* ex
       const bool slow = (iterations >= 2 && in_floors > 0.5 * one_ago) ||
                         (iterations >= 3 && in_floors > 0.25 * two_ago);
       if (slow && in_floors <= noise) break;  // round-off, not failure
+      // Next to a singular configuration (a four-bar's collinear passage) the rows hold to
+      // round-off while the change of x stalls above its floor: it is round-off amplified by the
+      // nearly singular matrix, and where a row is quadratic in a direction Newton fixes that
+      // direction only to √ε. A stalled change below that is the accuracy the configuration
+      // allows; the error control judges what it does to the step.
+      if (slow && rows_in_floors <= options_.newton_tolerance &&
+          change_ <= std::sqrt(kEpsilon) * coordinate_scale) {
+        break;
+      }
       // At a contraction ρ the tolerance is ln(tolerance / residual) / ln ρ iterations away; a
       // step that cannot get there within the limit is rejected now rather than after it.
       const bool hopeless =

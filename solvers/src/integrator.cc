@@ -172,11 +172,17 @@ double Integrator::ControlledStep(State* state, double h, double h_min,
     const double richardson = 1.0 / (std::ldexp(1.0, p) - 1.0);
     double err = 0.0;
     Eigen::Index worst = 0;
+    // Velocities are index-2 unknowns of the constrained equations: near a singular
+    // configuration Newton fixes the positions only to about √ε, and that error divided by the
+    // step appears in ẋ, so an absolute velocity tolerance would demand ever smaller steps for a
+    // floor no step can lower. As in RADAU5's treatment of higher-index variables, a velocity
+    // error counts by what it moves the positions over the step: its absolute tolerance is
+    // atol / h.
     auto measure = [&](const Eigen::VectorXd& fine, const Eigen::VectorXd& coarse,
-                       Eigen::Index offset) {
+                       Eigen::Index offset, double atol) {
       for (Eigen::Index i = 0; i < fine.size(); ++i) {
         const double scale =
-            options_.atol + options_.rtol * std::max(std::abs(fine(i)), std::abs(coarse(i)));
+            atol + options_.rtol * std::max(std::abs(fine(i)), std::abs(coarse(i)));
         const double e = richardson * std::abs(fine(i) - coarse(i)) / scale;
         if (!(e <= err)) {
           err = e;
@@ -184,8 +190,8 @@ double Integrator::ControlledStep(State* state, double h, double h_min,
         }
       }
     };
-    measure(state->x, big_->x, 0);
-    measure(state->xdot, big_->xdot, state->x.size());
+    measure(state->x, big_->x, 0, options_.atol);
+    measure(state->xdot, big_->xdot, state->x.size(), options_.atol / h);
     if (err <= 1.0) {
       stats_.min_step = stats_.min_step == 0.0 ? 0.5 * h : std::min(stats_.min_step, 0.5 * h);
       stats_.max_step = std::max(stats_.max_step, 0.5 * h);

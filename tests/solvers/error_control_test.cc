@@ -157,8 +157,8 @@ Vec3 ParallelogramB0(double t_end) {
 // RATTLE at steps of 1 ms (halved where Newton needs it, next to a collinear passage) passes all
 // 20 passages in 20 s on the parallelogram branch. A second-order method at h = 1e-3 with
 // |θ̈| ≲ 12 and |θ̇| ≲ 7 is within about 1e-3 of the reference over 20 s (the phase error grows
-// linearly, C h² t). Generalized-α does not pass yet: its Newton diverges at the passage near
-// t = 10 (the issue's note).
+// linearly, C h² t). Generalized-α at fixed steps does not pass: its Newton diverges at the
+// passage near t = 10 even at h = 1.6e-5; with error control it passes (the next test).
 TEST(SingularPassages, FourBarAtFixedStepsFollowsTheParallelogram) {
   const Model model = FourBar();
   for (const char* name : {"rattle"}) {
@@ -176,16 +176,43 @@ TEST(SingularPassages, FourBarAtFixedStepsFollowsTheParallelogram) {
   }
 }
 
+// With error control both integrators pass all 20 passages: next to each, Newton holds the rows
+// to round-off while fixing the links' relative angle only to √ε (a row is quadratic in it
+// there), which the velocity tolerance atol / h (IntegratorOptions) absorbs. A step-doubling
+// controller of order p keeps the global error near C tol^(p / (p + 1)), so a 100× tighter
+// tolerance leaves a second-order method 100^(2/3) ≈ 22 times closer to the reference; a run that
+// left the parallelogram (for the crossed branch) at a passage would be O(1) away and gain
+// nothing from the tighter tolerance.
 TEST(ErrorControl, FourBarPassesItsSingularConfigurations) {
-  // Measured: with step-doubling error control (rtol 1e-8) RATTLE reaches t = 0.70845 and
-  // generalized-α t = 0.70632, just before the first collinear passage, and neither crosses it:
-  // there the loop row's in-plane gradient vanishes, Newton fixes the links' relative angle only
-  // to √ε (Φ is quadratic in it), that error over h shows up in the velocities, and the error
-  // estimate grows as h shrinks (3e7 times the tolerance at h = 4e-12). Fixed steps pass (the
-  // test above). Passing with error control needs a step that jumps the singular instant or a
-  // formulation that regularizes it (issues 10 and 12).
-  GTEST_SKIP() << "open: step-doubling error control stalls at the RUSR four-bar's first "
-                  "singular passage (t = 0.70845); fixed steps pass it; see this test's comment";
+  const Model model = FourBar();
+  for (const char* name : {"rattle", "generalized-alpha"}) {
+    double error[2];
+    int rung = 0;
+    for (const double tolerance : {1e-6, 1e-8}) {
+      State state = FourBarStart(model);
+      std::unique_ptr<Integrator> integrator = MakeIntegrator(name, model);
+      IntegratorOptions policy;
+      policy.rtol = tolerance;
+      policy.atol = tolerance;
+      policy.h_min = 1e-12;
+      integrator->set_options(policy);
+      const auto start = std::chrono::steady_clock::now();
+      integrator->Advance(&state, 20.0, 1e-3);
+      const double cpu =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const Vec3 B0 = state.R(BodyIndex(0)) * Vec3(0, 1, 0) + state.a(BodyIndex(0));
+      error[rung++] = (B0 - ParallelogramB0(20.0)).norm();
+      const IntegratorStats& stats = integrator->stats();
+      std::cout << "  four-bar, " << name << ", 20 s at rtol = atol = " << tolerance
+                << ": |B0 - reference| = " << error[rung - 1] << ", " << stats.steps << " steps ("
+                << stats.rejected_steps << " rejected, h from " << stats.min_step << " to "
+                << stats.max_step << "), " << cpu << " s\n";
+      EXPECT_NEAR(state.t, 20.0, 1e-12) << name;
+      EXPECT_LE(stats.max_position_residual, 1e-12) << name;
+    }
+    EXPECT_LT(error[1], 1e-2) << name;
+    EXPECT_GT(error[0] / error[1], 10.0) << name << ": the error does not follow the tolerance";
+  }
 }
 
 }  // namespace

@@ -121,8 +121,9 @@ class ORTHODYN_EXPORT GeneralizedAlpha final : public Integrator {
   /// a_n, ẍ_n and the first iterate of ẍ_{n+1} for a step of h from `state`: from the history
   /// if the state is one of its points, else from forward dynamics.
   void StartStep(const State& state, double h, const Eigen::VectorXd* extra_force);
-  /// The largest row of the current residuals (and of the last change), in round-off floors.
-  double ResidualInFloors(int* worst) const;
+  /// The largest row of the current residuals (and of the last change), in round-off floors;
+  /// `rows_in_floors` gets the largest row alone.
+  double ResidualInFloors(int* worst, double* rows_in_floors) const;
   std::string ElementOf(int worst) const;
   void FillNewtonFailure(int iterations, double in_floors, int worst, double residual, double t,
                          StepFailure* failure) const;

@@ -18,8 +18,10 @@ struct State;
 /// Step-size policy shared by every integrator (DESIGN §4, "step rejection").
 struct IntegratorOptions {
   /// Error control in Advance(): with rtol > 0 the step follows a step-doubling estimate of the
-  /// local error in x and ẋ, so that |e_i| ≤ atol + rtol |y_i| for every coordinate; with
-  /// rtol = 0 Advance() takes steps of the h it is given.
+  /// local error in x and ẋ, so that |e_i| ≤ atol + rtol |x_i| for every position and
+  /// |e_i| ≤ atol / h + rtol |ẋ_i| for every velocity (an index-2 unknown: its error counts by
+  /// what it moves the positions over the step h); with rtol = 0 Advance() takes steps of the h
+  /// it is given.
   double rtol = 0.0;
   double atol = 1e-8;
   /// A step that must be rejected below h_min ends the run with NumericalError. 0: the step given
