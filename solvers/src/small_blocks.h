@@ -5,30 +5,56 @@
 // than the handful of multiplications in such a block.
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <type_traits>
 
 namespace orthodyn::internal {
 
-/// out −= M(:, first .. first + K) v for a column-major M.
-template <int K, typename Matrix>
-inline void SubtractColumnBlockTimes(const Matrix& M, Eigen::Index first, const double* v,
-                                     double* out) {
-  const Eigen::Index m = M.rows();
-  const double* block = M.data() + m * first;
-  for (int k = 0; k < K; ++k) {
-    const double vk = v[k];
-    const double* column = block + m * k;
-    for (Eigen::Index r = 0; r < m; ++r) out[r] -= column[r] * vk;
+/// Calls f(std::integral_constant<int, M>()) with M = m for the row counts of the built-in joints
+/// and compliant rows, and M = Eigen::Dynamic for any other (plugins): with M known, the kernels
+/// below unroll.
+template <typename F>
+inline void WithRowCount(int m, F&& f) {
+  switch (m) {
+    case 1:
+      f(std::integral_constant<int, 1>());
+      return;
+    case 3:
+      f(std::integral_constant<int, 3>());
+      return;
+    case 4:
+      f(std::integral_constant<int, 4>());
+      return;
+    case 5:
+      f(std::integral_constant<int, 5>());
+      return;
+    case 6:
+      f(std::integral_constant<int, 6>());
+      return;
+    default:
+      f(std::integral_constant<int, Eigen::Dynamic>());
   }
 }
 
-/// out += M(first .. first + K, :) w for a column-major M.
-template <int K, typename Matrix>
-inline void AddRowBlockTimes(const Matrix& M, Eigen::Index first, const double* w, double* out) {
-  const Eigen::Index stride = M.rows();
-  const double* block = M.data() + first;
-  for (Eigen::Index c = 0; c < M.cols(); ++c) {
+/// out[0 .. m) −= B v for the column-major m × K block B (M = m, or Eigen::Dynamic).
+template <int M, int K>
+inline void SubtractBlockTimes(const double* B, int m, const double* v, double* out) {
+  const int rows = M == Eigen::Dynamic ? m : M;
+  for (int k = 0; k < K; ++k) {
+    const double vk = v[k];
+    const double* column = B + static_cast<std::ptrdiff_t>(rows) * k;
+    for (int r = 0; r < rows; ++r) out[r] -= column[r] * vk;
+  }
+}
+
+/// out[0 .. K) += B w for the K × m block B whose columns are `stride` apart.
+template <int M, int K>
+inline void AddBlockTimes(const double* B, std::ptrdiff_t stride, int m, const double* w,
+                          double* out) {
+  const int cols = M == Eigen::Dynamic ? m : M;
+  for (int c = 0; c < cols; ++c) {
     const double wc = w[c];
-    const double* column = block + stride * c;
+    const double* column = B + stride * c;
     for (int k = 0; k < K; ++k) out[k] += column[k] * wc;
   }
 }

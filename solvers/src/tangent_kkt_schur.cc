@@ -142,33 +142,39 @@ void TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
     M6_llt_[static_cast<size_t>(b)].solveInPlace(nu_[static_cast<size_t>(b)]);
   }
   if (structure_->num_rows == 0) return;
+  mu_rhs_ = sigma_;
   for (int j = 0; j < structure_->num_groups; ++j) {
-    const Joint& joint = model.row_group(j);
-    const int off = model.row_group_offset(j);
-    auto rhs = mu_rhs_.segment(off, joint.num_rows());
-    rhs = sigma_.segment(off, joint.num_rows());
-    for (int k = 0; k < joint.num_bodies(); ++k) {
-      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
-      if (b == kWorld) continue;
-      internal::SubtractColumnBlockTimes<kTangentDim>(A_[static_cast<size_t>(j)], kTangentDim * k,
-                                                      nu_[static_cast<size_t>(b.value())].data(),
-                                                      rhs.data());
-    }
+    const GroupLayout& group = groups_[static_cast<size_t>(j)];
+    const double* A_j = A_[static_cast<size_t>(j)].data();
+    internal::WithRowCount(group.rows, [&](auto fixed_rows) {
+      constexpr int kRows = decltype(fixed_rows)::value;
+      for (int k = 0; k < group.num_slots; ++k) {
+        const int b = slot_body_[static_cast<size_t>(group.first_slot + k)];
+        if (b < 0) continue;
+        internal::SubtractBlockTimes<kRows, kTangentDim>(
+            A_j + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k, group.rows,
+            nu_[static_cast<size_t>(b)].data(), mu_rhs_.data() + group.offset);
+      }
+    });
   }
   mu_rhs_.array() *= scale_.array();
   CheckSolve(use_simplicial_ ? simplicial_.Solve(mu_rhs_.data(), mu->data())
                              : cholmod_.Solve(mu_rhs_.data(), mu->data()));
   mu->array() *= scale_.array();
   for (int j = 0; j < structure_->num_groups; ++j) {
-    const Joint& joint = model.row_group(j);
-    const auto mu_j = mu->segment(model.row_group_offset(j), joint.num_rows());
-    for (int k = 0; k < joint.num_bodies(); ++k) {
-      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
-      if (b == kWorld) continue;
-      internal::AddRowBlockTimes<kTangentDim>(Y_[static_cast<size_t>(j)], kTangentDim * k,
-                                              mu_j.data(),
-                                              nu_[static_cast<size_t>(b.value())].data());
-    }
+    const GroupLayout& group = groups_[static_cast<size_t>(j)];
+    const double* Y_j = Y_[static_cast<size_t>(j)].data();
+    const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(kTangentDim) * group.num_slots;
+    internal::WithRowCount(group.rows, [&](auto fixed_rows) {
+      constexpr int kRows = decltype(fixed_rows)::value;
+      for (int k = 0; k < group.num_slots; ++k) {
+        const int b = slot_body_[static_cast<size_t>(group.first_slot + k)];
+        if (b < 0) continue;
+        internal::AddBlockTimes<kRows, kTangentDim>(Y_j + kTangentDim * k, stride, group.rows,
+                                                    mu->data() + group.offset,
+                                                    nu_[static_cast<size_t>(b)].data());
+      }
+    });
   }
 }
 

@@ -75,30 +75,34 @@ Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
   return M6;
 }
 
-// out = (block product of each joint's Jacobian blocks with its bodies' entries of v), joint by
-// joint, as Σ term(G_rc, v_c): G v, or |G| |v| for round-off bounds. Column by column over the
-// contiguous blocks: a joint has a handful of rows.
-// Groups [first_group, end_group); out is indexed from the first group's first row.
-template <typename Term>
-void MultiplyJointBlocks(const Model& model, int first_group, int end_group, const JointBlocks& G,
+// out = (block product of each group's Jacobian blocks with its bodies' entries of v), group by
+// group, as Σ term(G_rc, v_c): G v, or |G| |v| for round-off bounds. Column by column over the
+// contiguous blocks: a joint has a handful of rows. Groups [first_group, end_group); out is
+// indexed from the first group's first row.
+template <typename Layout, typename Term>
+void MultiplyJointBlocks(const std::vector<Layout>& groups, const std::vector<int>& slot_body,
+                         int first_group, int end_group, const JointBlocks& G,
                          const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out, Term term) {
-  const int first_row = first_group < end_group ? model.row_group_offset(first_group) : 0;
+  const int first_row = first_group < end_group ? groups[static_cast<size_t>(first_group)].offset : 0;
   for (int j = first_group; j < end_group; ++j) {
-    const Joint& joint = model.row_group(j);
-    const int m = joint.num_rows();
-    double* out_j = out.data() + (model.row_group_offset(j) - first_row);
-    std::fill_n(out_j, m, 0.0);
-    const auto G_j = G[static_cast<size_t>(j)];
-    for (int k = 0; k < joint.num_bodies(); ++k) {
-      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
-      if (b == kWorld) continue;
-      const double* block = G_j.data() + static_cast<ptrdiff_t>(m) * kBodyCoords * k;
-      const double* v_b = v.data() + kBodyCoords * b.value();
-      for (int c = 0; c < kBodyCoords; ++c) {
-        const double* column = block + static_cast<ptrdiff_t>(m) * c;
-        for (int r = 0; r < m; ++r) out_j[r] += term(column[r], v_b[c]);
+    const Layout& group = groups[static_cast<size_t>(j)];
+    double* out_j = out.data() + (group.offset - first_row);
+    const double* G_j = G[static_cast<size_t>(j)].data();
+    internal::WithRowCount(group.rows, [&](auto fixed_rows) {
+      constexpr int kRows = decltype(fixed_rows)::value;
+      const int m = kRows == Eigen::Dynamic ? group.rows : kRows;
+      for (int r = 0; r < m; ++r) out_j[r] = 0.0;
+      for (int k = 0; k < group.num_slots; ++k) {
+        const int b = slot_body[static_cast<size_t>(group.first_slot + k)];
+        if (b < 0) continue;
+        const double* block = G_j + static_cast<std::ptrdiff_t>(m) * kBodyCoords * k;
+        const double* v_b = v.data() + kBodyCoords * b;
+        for (int c = 0; c < kBodyCoords; ++c) {
+          const double* column = block + static_cast<std::ptrdiff_t>(m) * c;
+          for (int r = 0; r < m; ++r) out_j[r] += term(column[r], v_b[c]);
+        }
       }
-    }
+    });
   }
 }
 
@@ -126,6 +130,8 @@ TangentKktSolver::TangentKktSolver(const Model& model,
     const Joint& joint = model.row_group(j);
     const int m = joint.num_rows();
     const int k = joint.num_bodies();
+    groups_.push_back({model.row_group_offset(j), m, static_cast<int>(slot_body_.size()), k});
+    for (const BodyIndex b : joint.bodies()) slot_body_.push_back(b == kWorld ? -1 : b.value());
     G_.Add(m, kBodyCoords * k);
     A_.Add(m, kTangentDim * k);
     Y_.Add(kTangentDim * k, m);
@@ -302,18 +308,21 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
   }
 
   // Joint rows: A ν = σ = s − G · (normal part).
+  sigma_ = s_joint.head(structure_->num_rows);
   for (int j = 0; j < structure_->num_groups; ++j) {
-    const Joint& joint = model.row_group(j);
-    const int off = model.row_group_offset(j);
-    auto sigma = sigma_.segment(off, joint.num_rows());
-    sigma = s_joint.segment(off, joint.num_rows());
-    for (int k = 0; k < joint.num_bodies(); ++k) {
-      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
-      if (b == kWorld) continue;
-      internal::SubtractColumnBlockTimes<kBodyCoords>(
-          G_[static_cast<size_t>(j)], kBodyCoords * k,
-          normal_[static_cast<size_t>(b.value())].data(), sigma.data());
-    }
+    const GroupLayout& group = groups_[static_cast<size_t>(j)];
+    double* sigma = sigma_.data() + group.offset;
+    const double* G_j = G_[static_cast<size_t>(j)].data();
+    internal::WithRowCount(group.rows, [&](auto fixed_rows) {
+      constexpr int kRows = decltype(fixed_rows)::value;
+      for (int k = 0; k < group.num_slots; ++k) {
+        const int b = slot_body_[static_cast<size_t>(group.first_slot + k)];
+        if (b < 0) continue;
+        internal::SubtractBlockTimes<kRows, kBodyCoords>(
+            G_j + static_cast<std::ptrdiff_t>(group.rows) * kBodyCoords * k, group.rows,
+            normal_[static_cast<size_t>(b)].data(), sigma);
+      }
+    });
   }
 
   if (structure_->use_augmented) {
@@ -363,20 +372,20 @@ void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::Vect
 
 void TangentKktSolver::MultiplyAbsJointJacobian(const Eigen::VectorXd& v,
                                                 Eigen::Ref<Eigen::VectorXd> out) const {
-  MultiplyJointBlocks(*model_, 0, structure_->num_groups, G_, v, out,
+  MultiplyJointBlocks(groups_, slot_body_, 0, structure_->num_groups, G_, v, out,
                       [](double g, double x) { return std::abs(g) * std::abs(x); });
 }
 
 void TangentKktSolver::MultiplyJointJacobian(const Eigen::VectorXd& v,
                                              Eigen::Ref<Eigen::VectorXd> out) const {
-  MultiplyJointBlocks(*model_, 0, structure_->num_groups, G_, v, out,
+  MultiplyJointBlocks(groups_, slot_body_, 0, structure_->num_groups, G_, v, out,
                       [](double g, double x) { return g * x; });
 }
 
 void TangentKktSolver::MultiplyCompliantJacobian(const Eigen::VectorXd& v,
                                                  Eigen::Ref<Eigen::VectorXd> out) const {
-  MultiplyJointBlocks(*model_, model_->num_joints(), structure_->num_groups, G_, v, out,
-                      [](double g, double x) { return g * x; });
+  MultiplyJointBlocks(groups_, slot_body_, model_->num_joints(), structure_->num_groups, G_, v,
+                      out, [](double g, double x) { return g * x; });
 }
 
 }  // namespace orthodyn

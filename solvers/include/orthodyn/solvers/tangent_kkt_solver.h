@@ -127,6 +127,14 @@ class ORTHODYN_EXPORT TangentKktSolver {
   CholmodSolver cholmod_;
   SimplicialCholesky simplicial_;  // the Schur path's factor when use_simplicial_
   bool use_simplicial_ = false;
+  // Per row group, what the per-step passes need, read once from the joints (their num_rows()
+  // and bodies() are virtual or indirect): first row, rows, and its bodies' slots in slot_body_
+  // (the body index, or −1 for the world).
+  struct GroupLayout {
+    int offset, rows, first_slot, num_slots;
+  };
+  std::vector<GroupLayout> groups_;
+  std::vector<int> slot_body_;
   std::vector<Mat3> R_;                   // R̄ per body
   std::vector<Mat3> Q_;                   // R̄⁻ᵀ per body
   std::vector<Mat6> M6_;                  // per body: Tᵀ M T at R̄
