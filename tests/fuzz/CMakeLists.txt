@@ -1,5 +1,5 @@
-# orthodyn-urdf-fuzzer (libFuzzer) and the ctest test fuzz.urdf_loader, which runs it for a minute on
-# a fresh corpus seeded with the shared robots and seeds/. Entered only with ORTHODYN_BUILD_FUZZER,
+# orthodyn-urdf-fuzzer (libFuzzer) and the ctest test fuzz.urdf_loader, which runs it on 60000
+# inputs from a fixed seed, on a fresh corpus seeded with the shared robots and seeds/. Entered only with ORTHODYN_BUILD_FUZZER,
 # which also compiles every target with -fsanitize=fuzzer-no-link,address,undefined (top level).
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR
@@ -24,7 +24,11 @@ add_test(NAME fuzz.urdf_loader
     -DDICT=${CMAKE_CURRENT_SOURCE_DIR}/urdf.dict
     -DCORPUS=${CMAKE_CURRENT_BINARY_DIR}/corpus
     -DARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}/artifacts
-    -DMAX_TOTAL_TIME=60
+    -DSEED=1
+    -DRUNS=60000
+    -DMAX_TOTAL_TIME=120
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
-# A minute of fuzzing plus loading the seeds, with room for a slow, shared machine.
+# A fixed seed and number of inputs: the test's verdict depends on the tree alone, and an input
+# it fails on is found again by the same command on any machine (a minute at CI's speed, capped
+# at two). Exploration runs with a random seed for longer (run_fuzzer.cmake's header).
 set_tests_properties(fuzz.urdf_loader PROPERTIES TIMEOUT 300 LABELS fuzz)

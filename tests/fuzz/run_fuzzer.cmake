@@ -2,10 +2,14 @@
 # fuzz.urdf_loader (CMakeLists.txt here) calls it as
 #
 #   cmake -DFUZZER=<exe> -DSEED_DIR=<dir> -DSHARED_ROBOTS=<dir> -DDICT=<file> -DCORPUS=<dir>
-#         -DARTIFACTS=<dir> [-DMAX_TOTAL_TIME=60] -P run_fuzzer.cmake
+#         -DARTIFACTS=<dir> [-DMAX_TOTAL_TIME=60] [-DSEED=1] [-DRUNS=60000] -P run_fuzzer.cmake
 #
 # and fails when the fuzzer exits non-zero: a crash, a sanitizer report, a leak, an input slower
-# than -timeout or heavier than -rss_limit_mb.
+# than -timeout or heavier than -rss_limit_mb. With SEED (and RUNS) the run is the same sequence of
+# inputs on every machine; without them libFuzzer draws a seed and runs for MAX_TOTAL_TIME, which
+# is how to explore for longer:
+#
+#   cmake -DFUZZER=... (as above) -DMAX_TOTAL_TIME=3600 -P run_fuzzer.cmake
 
 foreach(var FUZZER SEED_DIR SHARED_ROBOTS DICT CORPUS ARTIFACTS)
   if(NOT DEFINED ${var})
@@ -53,8 +57,15 @@ endif()
 # Artifacts of earlier runs stay (they may be someone's reproducer); the failure message names only
 # the ones this run wrote.
 file(GLOB artifacts_before "${ARTIFACTS}/*")
+set(determinism "")
+if(DEFINED SEED)
+  list(APPEND determinism "-seed=${SEED}")
+endif()
+if(DEFINED RUNS)
+  list(APPEND determinism "-runs=${RUNS}")
+endif()
 execute_process(
-  COMMAND "${FUZZER}" -max_total_time=${MAX_TOTAL_TIME} -rss_limit_mb=2048 -timeout=10
+  COMMAND "${FUZZER}" ${determinism} -max_total_time=${MAX_TOTAL_TIME} -rss_limit_mb=2048 -timeout=10
           "-dict=${DICT}" "-artifact_prefix=${ARTIFACTS}/" -print_final_stats=1 "${CORPUS}"
   RESULT_VARIABLE status)
 if(NOT status EQUAL 0)
