@@ -25,7 +25,8 @@ orthodyn_add_test(core_test SOURCES
   core/invariants_test.cc
   core/model_test.cc
   core/joint_spec_test.cc
-  core/joint_space_test.cc)
+  core/joint_space_test.cc
+  core/jacobi_elliptic_test.cc)
 orthodyn_add_test(solvers_test SOURCES
   solvers/tangent_kkt_solver_test.cc
   solvers/forward_dynamics_test.cc

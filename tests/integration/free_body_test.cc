@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <random>
 
 #include "orthodyn/core/invariants.h"
 #include "orthodyn/core/state.h"
+#include "orthodyn/core/torque_free_body.h"
 #include "orthodyn/solvers/rattle.h"
 #include "testing/closed_forms.h"
 #include "testing/scenes.h"
@@ -101,6 +103,68 @@ TEST(FreeBody, IndefinitePseudoInertiaConvergesAtOrderTwo) {
   for (size_t i = 1; i < errors.size(); ++i) {
     EXPECT_NEAR(std::log2(errors[i - 1] / errors[i]), 2.0, 0.1) << "refinement " << i;
   }
+}
+
+// The closed form of the free body (TorqueFreeBody) on both sides of the separatrix: it conserves
+// |L|² and 2E, which fix its amplitudes, to round-off, and it solves Euler's equations, checked by
+// central differences of step 1e-5 (error about 1e-10 |ω|³ for these rates).
+TEST(FreeBody, ExactTorqueFreeRotationSolvesEulersEquations) {
+  const Vec3 I(1.0, 2.0, 3.0);
+  for (const Vec3& omega0 :
+       {Vec3(0.0, 2.0, 0.05), Vec3(0.3, -1.2, 0.8), Vec3(-1.5, 0.4, 0.1), Vec3(0.2, 0.7, -2.0)}) {
+    const TorqueFreeBody exact(I, omega0);
+    EXPECT_LE((exact.AngularVelocity(0.0) - omega0).norm(), 1e-13 * omega0.norm());
+    const Vec3 L0 = I.cwiseProduct(omega0);
+    for (double t = 0.0; t < 20.0; t += 0.73) {
+      const Vec3 w = exact.AngularVelocity(t);
+      const Vec3 L = exact.BodyAngularMomentum(t);
+      EXPECT_NEAR(L.squaredNorm(), L0.squaredNorm(), 1e-13 * L0.squaredNorm()) << "t = " << t;
+      EXPECT_NEAR(w.dot(L), omega0.dot(L0), 1e-13 * omega0.dot(L0)) << "t = " << t;
+      const double h = 1e-5;
+      const Vec3 rate =
+          I.cwiseProduct(exact.AngularVelocity(t + h) - exact.AngularVelocity(t - h)) / (2 * h);
+      EXPECT_LE((rate - L.cross(w)).norm(), 1e-8 * std::pow(omega0.norm(), 3))
+          << "ω0 = " << omega0.transpose() << ", t = " << t;
+    }
+  }
+}
+
+// Spun about its intermediate axis with a small perturbation, a free body flips over twice per
+// period (Dzhanibekov). RATTLE converges to the closed form at order 2 over a whole period, which
+// also checks the closed form's signs and phase against an integration of the full body.
+TEST(FreeBody, RattleConvergesToTheExactIntermediateAxisFlip) {
+  const Vec3 I(1.0, 2.0, 3.0);
+  const Vec3 omega0(0.0, 2.0, 0.05);
+  const TorqueFreeBody exact(I, omega0);
+  const double T = exact.Period();
+  ASSERT_TRUE(std::isfinite(T));
+  const Model model = testing::SingleBody(Body("brick", 1.0, Vec3::Zero(), I.asDiagonal()));
+  double error[3];
+  double min_omega2 = 0.0;
+  int rung = 0;
+  for (const double h : {4e-3, 2e-3, 1e-3}) {
+    State s(model);
+    s.SetBody(BodyIndex(0), Mat3::Identity(), Vec3::Zero(), omega0, Vec3::Zero(),
+              VelocityFrame::kBodyAxes);
+    Rattle rattle(model);
+    const int steps = static_cast<int>(std::lround(T / h));
+    for (int n = 0; n < steps; ++n) rattle.Step(&s, T / steps);
+    const Mat3 R = s.R(BodyIndex(0));
+    const Mat3 W = R.transpose() * s.Xdot(BodyIndex(0)).leftCols<3>();  // j(ω), body axes
+    const Vec3 omega(W(2, 1), W(0, 2), W(1, 0));
+    error[rung++] = (omega - exact.AngularVelocity(T)).norm();
+    for (double t = 0.0; t < T; t += T / 100) {
+      min_omega2 = std::min(min_omega2, exact.AngularVelocity(t)(1));
+    }
+  }
+  const double order_coarse = std::log2(error[0] / error[1]);
+  const double order_fine = std::log2(error[1] / error[2]);
+  std::cout << "  intermediate-axis flip over one period T = " << T
+            << " s: |ω − exact| = " << error[0] << ", " << error[1] << ", " << error[2]
+            << " at h = 4, 2, 1 ms; orders " << order_coarse << ", " << order_fine << "\n";
+  EXPECT_LT(min_omega2, -0.9 * omega0(1));  // the body did flip over
+  EXPECT_NEAR(order_fine, 2.0, 0.15);
+  EXPECT_NEAR(order_coarse, 2.0, 0.15);
 }
 
 }  // namespace
