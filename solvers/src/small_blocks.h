@@ -36,6 +36,17 @@ inline void WithRowCount(int m, F&& f) {
   }
 }
 
+/// Calls f(rows, k, b) for each slot k of a row group whose body b is not the world (slot_body[k]
+/// is −1 there), with `rows` the group's row count as WithRowCount gives it.
+template <typename F>
+inline void ForEachBodySlot(int rows, const int* slot_body, int num_slots, F&& f) {
+  WithRowCount(rows, [&](auto fixed_rows) {
+    for (int k = 0; k < num_slots; ++k) {
+      if (slot_body[k] >= 0) f(fixed_rows, k, slot_body[k]);
+    }
+  });
+}
+
 /// out[0 .. m) −= B v for the column-major m × K block B (M = m, or Eigen::Dynamic).
 template <int M, int K>
 inline void SubtractBlockTimes(const double* B, int m, const double* v, double* out) {

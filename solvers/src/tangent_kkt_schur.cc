@@ -146,16 +146,13 @@ void TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
   for (int j = 0; j < structure_->num_groups; ++j) {
     const GroupLayout& group = groups_[static_cast<size_t>(j)];
     const double* A_j = A_[static_cast<size_t>(j)].data();
-    internal::WithRowCount(group.rows, [&](auto fixed_rows) {
-      constexpr int kRows = decltype(fixed_rows)::value;
-      for (int k = 0; k < group.num_slots; ++k) {
-        const int b = slot_body_[static_cast<size_t>(group.first_slot + k)];
-        if (b < 0) continue;
-        internal::SubtractBlockTimes<kRows, kTangentDim>(
-            A_j + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k, group.rows,
-            nu_[static_cast<size_t>(b)].data(), mu_rhs_.data() + group.offset);
-      }
-    });
+    internal::ForEachBodySlot(
+        group.rows, slot_body_.data() + group.first_slot, group.num_slots,
+        [&](auto fixed_rows, int k, int b) {
+          internal::SubtractBlockTimes<decltype(fixed_rows)::value, kTangentDim>(
+              A_j + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k, group.rows,
+              nu_[static_cast<size_t>(b)].data(), mu_rhs_.data() + group.offset);
+        });
   }
   mu_rhs_.array() *= scale_.array();
   CheckSolve(use_simplicial_ ? simplicial_.Solve(mu_rhs_.data(), mu->data())
@@ -165,16 +162,12 @@ void TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
     const GroupLayout& group = groups_[static_cast<size_t>(j)];
     const double* Y_j = Y_[static_cast<size_t>(j)].data();
     const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(kTangentDim) * group.num_slots;
-    internal::WithRowCount(group.rows, [&](auto fixed_rows) {
-      constexpr int kRows = decltype(fixed_rows)::value;
-      for (int k = 0; k < group.num_slots; ++k) {
-        const int b = slot_body_[static_cast<size_t>(group.first_slot + k)];
-        if (b < 0) continue;
-        internal::AddBlockTimes<kRows, kTangentDim>(Y_j + kTangentDim * k, stride, group.rows,
-                                                    mu->data() + group.offset,
-                                                    nu_[static_cast<size_t>(b)].data());
-      }
-    });
+    internal::ForEachBodySlot(group.rows, slot_body_.data() + group.first_slot, group.num_slots,
+                              [&](auto fixed_rows, int k, int b) {
+                                internal::AddBlockTimes<decltype(fixed_rows)::value, kTangentDim>(
+                                    Y_j + kTangentDim * k, stride, group.rows,
+                                    mu->data() + group.offset, nu_[static_cast<size_t>(b)].data());
+                              });
   }
 }
 

@@ -83,26 +83,25 @@ template <typename Layout, typename Term>
 void MultiplyJointBlocks(const std::vector<Layout>& groups, const std::vector<int>& slot_body,
                          int first_group, int end_group, const JointBlocks& G,
                          const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out, Term term) {
-  const int first_row = first_group < end_group ? groups[static_cast<size_t>(first_group)].offset : 0;
+  const int first_row =
+      first_group < end_group ? groups[static_cast<size_t>(first_group)].offset : 0;
   for (int j = first_group; j < end_group; ++j) {
     const Layout& group = groups[static_cast<size_t>(j)];
     double* out_j = out.data() + (group.offset - first_row);
     const double* G_j = G[static_cast<size_t>(j)].data();
-    internal::WithRowCount(group.rows, [&](auto fixed_rows) {
-      constexpr int kRows = decltype(fixed_rows)::value;
-      const int m = kRows == Eigen::Dynamic ? group.rows : kRows;
-      for (int r = 0; r < m; ++r) out_j[r] = 0.0;
-      for (int k = 0; k < group.num_slots; ++k) {
-        const int b = slot_body[static_cast<size_t>(group.first_slot + k)];
-        if (b < 0) continue;
-        const double* block = G_j + static_cast<std::ptrdiff_t>(m) * kBodyCoords * k;
-        const double* v_b = v.data() + kBodyCoords * b;
-        for (int c = 0; c < kBodyCoords; ++c) {
-          const double* column = block + static_cast<std::ptrdiff_t>(m) * c;
-          for (int r = 0; r < m; ++r) out_j[r] += term(column[r], v_b[c]);
-        }
-      }
-    });
+    std::fill_n(out_j, group.rows, 0.0);
+    internal::ForEachBodySlot(group.rows, slot_body.data() + group.first_slot, group.num_slots,
+                              [&](auto fixed_rows, int k, int b) {
+                                constexpr int kRows = decltype(fixed_rows)::value;
+                                const int m = kRows == Eigen::Dynamic ? group.rows : kRows;
+                                const double* block =
+                                    G_j + static_cast<std::ptrdiff_t>(m) * kBodyCoords * k;
+                                const double* v_b = v.data() + kBodyCoords * b;
+                                for (int c = 0; c < kBodyCoords; ++c) {
+                                  const double* column = block + static_cast<std::ptrdiff_t>(m) * c;
+                                  for (int r = 0; r < m; ++r) out_j[r] += term(column[r], v_b[c]);
+                                }
+                              });
   }
 }
 
@@ -313,16 +312,13 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
     const GroupLayout& group = groups_[static_cast<size_t>(j)];
     double* sigma = sigma_.data() + group.offset;
     const double* G_j = G_[static_cast<size_t>(j)].data();
-    internal::WithRowCount(group.rows, [&](auto fixed_rows) {
-      constexpr int kRows = decltype(fixed_rows)::value;
-      for (int k = 0; k < group.num_slots; ++k) {
-        const int b = slot_body_[static_cast<size_t>(group.first_slot + k)];
-        if (b < 0) continue;
-        internal::SubtractBlockTimes<kRows, kBodyCoords>(
-            G_j + static_cast<std::ptrdiff_t>(group.rows) * kBodyCoords * k, group.rows,
-            normal_[static_cast<size_t>(b)].data(), sigma);
-      }
-    });
+    internal::ForEachBodySlot(
+        group.rows, slot_body_.data() + group.first_slot, group.num_slots,
+        [&](auto fixed_rows, int k, int b) {
+          internal::SubtractBlockTimes<decltype(fixed_rows)::value, kBodyCoords>(
+              G_j + static_cast<std::ptrdiff_t>(group.rows) * kBodyCoords * k, group.rows,
+              normal_[static_cast<size_t>(b)].data(), sigma);
+        });
   }
 
   if (structure_->use_augmented) {
@@ -384,8 +380,8 @@ void TangentKktSolver::MultiplyJointJacobian(const Eigen::VectorXd& v,
 
 void TangentKktSolver::MultiplyCompliantJacobian(const Eigen::VectorXd& v,
                                                  Eigen::Ref<Eigen::VectorXd> out) const {
-  MultiplyJointBlocks(groups_, slot_body_, model_->num_joints(), structure_->num_groups, G_, v,
-                      out, [](double g, double x) { return g * x; });
+  MultiplyJointBlocks(groups_, slot_body_, model_->num_joints(), structure_->num_groups, G_, v, out,
+                      [](double g, double x) { return g * x; });
 }
 
 }  // namespace orthodyn
