@@ -123,29 +123,49 @@ void Integrator::Advance(State* state, double t_end, double h, const Eigen::Vect
     throw std::invalid_argument(fmt::format("{}: Advance() to t = {} from t = {}: t_end is behind",
                                             label(), t_end, state->t));
   }
-  // Round-off of t: a step shorter than this would not move it.
-  auto tiny = [&] { return 16.0 * kEpsilon * std::max(1.0, std::abs(state->t)); };
   if (!(options_.rtol > 0.0)) {
-    while (t_end - state->t > tiny()) Step(state, std::min(h, t_end - state->t), extra_force);
+    while (t_end - state->t > TimeRoundoff(state->t)) {
+      Step(state, std::min(h, t_end - state->t), extra_force);
+    }
     return;
   }
+  AdvanceControlled(state, t_end, std::min(h, options_.h_max),
+                    options_.h_min > 0.0 ? options_.h_min : 0.0, extra_force);
+}
+
+double Integrator::TimeRoundoff(double t) { return 16.0 * kEpsilon * std::max(1.0, std::abs(t)); }
+
+void Integrator::AdvanceControlled(State* state, double t_end, double h, double h_min,
+                                   const Eigen::VectorXd* extra_force) {
   if (start_ == nullptr) {
     start_ = std::make_unique<State>(*state);
     big_ = std::make_unique<State>(*state);
   }
-  const double h_min = options_.h_min > 0.0 ? options_.h_min : 0.0;
-  h = std::min(h, options_.h_max);
-  while (t_end - state->t > tiny()) {
+  while (t_end - state->t > TimeRoundoff(state->t)) {
     const double remaining = t_end - state->t;
     // Land on t_end without a sliver of a last step.
     const double trial = h >= remaining ? remaining : std::min(h, 0.5 * remaining + 0.5 * h);
-    h = ControlledStep(state, trial, std::max(h_min, tiny()), extra_force);
+    h = ControlledStep(state, trial, std::max(h_min, TimeRoundoff(state->t)), extra_force);
   }
+}
+
+void Integrator::ThrowErrorBelowMinimum(const State& state, double err, Eigen::Index worst,
+                                        double h, double h_min) const {
+  const int body = static_cast<int>((worst % state.x.size()) / kBodyCoords);
+  StepFailure too_large;
+  too_large.t = state.t;
+  too_large.element = model_->BodyLabel(BodyIndex(body));
+  too_large.residual = err;
+  too_large.what = fmt::format(
+      "the local error estimate is {:.3g} times the tolerance (rtol {:g}, atol {:g}), worst "
+      "at {} ({})",
+      err, options_.rtol, options_.atol, too_large.element,
+      worst < state.x.size() ? "position" : "velocity");
+  ThrowBelowMinimum(too_large, h, h_min);
 }
 
 double Integrator::ControlledStep(State* state, double h, double h_min,
                                   const Eigen::VectorXd* extra_force) {
-  const Model& model = *model_;
   const int p = order();
   bool rejected_before = false;
   for (;;) {
@@ -203,19 +223,7 @@ double Integrator::ControlledStep(State* state, double h, double h_min,
     ++stats_.rejected_steps;
     ++stats_.rejected_error;
     const double factor = std::clamp(kSafety * std::pow(err, -1.0 / (p + 1)), kMaxShrink, 1.0);
-    if (h * factor < h_min) {
-      const int body = static_cast<int>((worst % state->x.size()) / kBodyCoords);
-      StepFailure too_large;
-      too_large.t = state->t;
-      too_large.element = model.BodyLabel(BodyIndex(body));
-      too_large.residual = err;
-      too_large.what = fmt::format(
-          "the local error estimate is {:.3g} times the tolerance (rtol {:g}, atol {:g}), worst "
-          "at {} ({})",
-          err, options_.rtol, options_.atol, too_large.element,
-          worst < state->x.size() ? "position" : "velocity");
-      ThrowBelowMinimum(too_large, h, h_min);
-    }
+    if (h * factor < h_min) ThrowErrorBelowMinimum(*state, err, worst, h, h_min);
     h *= factor;
     rejected_before = true;
   }

@@ -15,6 +15,7 @@
 #include "orthodyn/core/state.h"
 #include "orthodyn/io/robot.h"
 #include "orthodyn/joints/registry.h"
+#include "orthodyn/solvers/dopri5.h"
 #include "orthodyn/solvers/forward_dynamics.h"
 #include "orthodyn/solvers/generalized_alpha.h"
 #include "orthodyn/solvers/rattle.h"
@@ -174,6 +175,33 @@ TEST_P(AllocationByFactorization, GeneralizedAlphaStepsAllocateNothing) {
   EXPECT_EQ(HeapAllocations() - before, 0);
   EXPECT_EQ(integrator.stats().steps, 201);
   EXPECT_GT(model.num_compliant_rows(), 0);  // the compliant rows' path is the one exercised
+}
+
+// Dormand–Prince keeps its stages, its dense output and its projection's buffers from
+// construction: fixed steps, and error-controlled Advance() to many output times (which steps past
+// them and interpolates), allocate nothing.
+TEST_P(AllocationByFactorization, Dopri5StepsAndDenseOutputAllocateNothing) {
+  const Model model = BusyChain();
+  State s = MovingBusyChain(model);
+  WorkspaceOptions options;
+  options.schur_factorization = GetParam();
+  Dopri5 integrator(model, Dopri5Options{}, options);
+  ASSERT_EQ(integrator.workspace().schur_factorization(), GetParam());
+  const Eigen::VectorXd effort = Eigen::VectorXd::Constant(model.num_coordinates(), 0.01);
+  integrator.Step(&s, 1e-3, &effort);  // the first step sizes CHOLMOD's own workspaces
+  IntegratorOptions policy;
+  policy.rtol = policy.atol = 1e-8;
+  Dopri5 controlled(model, Dopri5Options{}, options);
+  controlled.set_options(policy);
+  State c = MovingBusyChain(model);
+  controlled.Advance(&c, 1e-3, 1e-3, &effort);
+  const long before = HeapAllocations();
+  for (int n = 0; n < 200; ++n) integrator.Step(&s, 1e-3, &effort);
+  for (int n = 2; n <= 200; ++n) controlled.Advance(&c, 1e-3 * n, 1e-3, &effort);
+  EXPECT_EQ(HeapAllocations() - before, 0);
+  EXPECT_EQ(integrator.stats().steps, 201);
+  EXPECT_LT(controlled.stats().steps, 199);  // fewer than outputs: the interpolation is exercised
+  EXPECT_NEAR(c.t, 0.2, 1e-15);
 }
 
 INSTANTIATE_TEST_SUITE_P(Schur, AllocationByFactorization,

@@ -17,11 +17,11 @@ struct State;
 
 /// Step-size policy shared by every integrator (DESIGN §4, "step rejection").
 struct IntegratorOptions {
-  /// Error control in Advance(): with rtol > 0 the step follows a step-doubling estimate of the
-  /// local error in x and ẋ, so that |e_i| ≤ atol + rtol |x_i| for every position and
-  /// |e_i| ≤ atol / h + rtol |ẋ_i| for every velocity (an index-2 unknown: its error counts by
-  /// what it moves the positions over the step h); with rtol = 0 Advance() takes steps of the h
-  /// it is given.
+  /// Error control in Advance(): with rtol > 0 the step follows an estimate of the local error in
+  /// x and ẋ (step doubling, or the method's embedded estimate where it has one: dopri5), so that
+  /// |e_i| ≤ atol + rtol |x_i| for every position and |e_i| ≤ atol / h + rtol |ẋ_i| for every
+  /// velocity (an index-2 unknown: its error counts by what it moves the positions over the step
+  /// h); with rtol = 0 Advance() takes steps of the h it is given.
   double rtol = 0.0;
   double atol = 1e-8;
   /// A step that must be rejected below h_min ends the run with NumericalError. 0: the step given
@@ -58,7 +58,7 @@ class ORTHODYN_EXPORT Integrator {
   Integrator(const Integrator&) = delete;
   Integrator& operator=(const Integrator&) = delete;
 
-  /// "rattle", "generalized-alpha", as MakeIntegrator takes it.
+  /// "rattle", "generalized-alpha", "dopri5", as MakeIntegrator takes it.
   virtual std::string_view name() const = 0;
   /// The method's order, for the error estimate.
   virtual int order() const = 0;
@@ -107,15 +107,31 @@ class ORTHODYN_EXPORT Integrator {
   void RecordStep(const State& state, double position_residual, double velocity_residual,
                   bool track_energy);
 
+  /// Advance() with error control, once the arguments are checked: from `state` to t_end, h the
+  /// first trial step (at most h_max), no step below h_min (0: none but round-off of t). The
+  /// default steps by ControlledStep(), the last one shortened to land on t_end; a method with
+  /// dense output may instead step past t_end and interpolate.
+  virtual void AdvanceControlled(State* state, double t_end, double h, double h_min,
+                                 const Eigen::VectorXd* extra_force);
+  /// One error-controlled step from `state`; returns the step to try next. The default estimates
+  /// the error by step doubling; a method with an embedded estimate overrides it.
+  virtual double ControlledStep(State* state, double h, double h_min,
+                                const Eigen::VectorXd* extra_force);
+  /// Counts a rejected attempt in stats_, by its kind.
+  void CountRejection(const StepFailure& failure);
+  [[noreturn]] void ThrowBelowMinimum(const StepFailure& failure, double h, double h_min) const;
+  /// The NumericalError of a step whose local error estimate, `err` times the tolerance (worst at
+  /// entry `worst` of (x, ẋ)), would need a step below h_min.
+  [[noreturn]] void ThrowErrorBelowMinimum(const State& state, double err, Eigen::Index worst,
+                                           double h, double h_min) const;
+  /// A step shorter than this does not move t (round-off of t).
+  static double TimeRoundoff(double t);
+
   IntegratorStats stats_;
 
  private:
   void CheckStep(const State& state, double h, const Eigen::VectorXd* extra_force);
   void StepWithHalvings(State* state, double h, const Eigen::VectorXd* extra_force, double h_min);
-  void CountRejection(const StepFailure& failure);
-  [[noreturn]] void ThrowBelowMinimum(const StepFailure& failure, double h, double h_min) const;
-  /// One error-controlled step from `state`; returns the step to try next.
-  double ControlledStep(State* state, double h, double h_min, const Eigen::VectorXd* extra_force);
 
   const Model* model_;
   IntegratorOptions options_;
@@ -123,7 +139,7 @@ class ORTHODYN_EXPORT Integrator {
   std::unique_ptr<State> start_, big_;  // error control: the step's start, the single step
 };
 
-/// The integrators available by name: "rattle", "generalized-alpha".
+/// The integrators available by name: "rattle", "generalized-alpha", "dopri5".
 ORTHODYN_EXPORT std::vector<std::string> IntegratorNames();
 
 /// An integrator of `model` by name (IntegratorNames()), with default method options.
