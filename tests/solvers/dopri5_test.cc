@@ -13,9 +13,11 @@
 
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/force_element.h"
+#include "orthodyn/core/joint_force_elements.h"
 #include "orthodyn/core/joint_space.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
+#include "orthodyn/joints/registry.h"
 #include "orthodyn/solvers/joint_inputs.h"
 #include "orthodyn/solvers/kkt_structure.h"
 #include "orthodyn/solvers/tangent_kkt_solver.h"
@@ -157,6 +159,52 @@ TEST(Dopri5, ConstraintsHoldAfterEveryStepOfADoublePendulum) {
 TEST(Dopri5, ConstraintsHoldAfterEveryStepOfASpinningTop) {
   const Model model = testing::HeavyTop();
   ExpectConstraintsHold(model, testing::SpinningTop(model), 2e-3, 1000, "heavy top");
+}
+
+// The double pendulum with a torsion spring (20 N m/rad, no damper) in its upper joint, on the
+// compliant path (ForcePath::kCompliant) that RATTLE and generalized-α solve for as rows.
+Model SprungDoublePendulum() {
+  ModelBuilder builder;
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  BodyIndex parent = kWorld;
+  JointIndex first;
+  for (int i = 0; i < 2; ++i) {
+    const BodyIndex link = builder.AddBody(Body("link" + std::to_string(i), 1.0, Vec3(0, 0, -0.5),
+                                                Vec3(1.0 / 12, 1.0 / 12, 1e-2).asDiagonal()));
+    JointSpec spec;
+    spec.name = "j" + std::to_string(i);
+    spec.type = "revolute";
+    spec.bodies = {parent, link};
+    if (parent != kWorld) spec.X_PJ.col(3) = Vec3(0, 0, -1.0);
+    spec.axis = i == 0 ? Vec3::UnitX() : Vec3::UnitY();
+    const JointIndex j = builder.AddJoint(registry.Create(spec));
+    if (i == 0) first = j;
+    parent = link;
+  }
+  builder.AddForceElement(
+      std::make_unique<JointSpringDamper>("spring", first, 20.0, 0.0, Eigen::VectorXd::Zero(1)));
+  builder.SetGravity(Vec3(0, 0, -9.81));
+  return std::move(builder).Build();
+}
+
+// Dopri5 evaluates compliant elements as explicit forces (its Workspace has no compliant rows):
+// the spring's potential, ~10 J over the swing, is then part of a conserved energy, which a
+// fifth-order step keeps to |∇E| (~30 N) times the position error; at h = 5e-3 that is ~1e-11
+// without the spring (above), and the spring, doubling the top joint's frequency, multiplies it
+// by at most 2⁵: 1e-8 bounds 30 × 3e-10, and a spring left out would miss by joules.
+TEST(Dopri5, CompliantElementsAreExplicitForces) {
+  const Model model = SprungDoublePendulum();
+  ASSERT_GT(model.num_compliant_groups(), 0);
+  Dopri5Options options;
+  options.track_energy = true;
+  Dopri5 integrator(model, options);
+  State s = Released(model);
+  for (int n = 0; n < 400; ++n) integrator.Step(&s, 5e-3);
+  std::printf("sprung double pendulum, 2 s at 5 ms: max |E - E0| = %.3g J\n",
+              integrator.stats().max_energy_error);
+  EXPECT_TRUE(integrator.stats().energy_defined);
+  EXPECT_LE(integrator.stats().max_energy_error, 1e-8);
+  EXPECT_LE(integrator.stats().max_position_residual, 1e-12);
 }
 
 struct ControlledRun {

@@ -78,8 +78,8 @@ class ORTHODYN_EXPORT Integrator {
 
   /// Advances `state` to t_end. Without error control (rtol = 0), steps of h (the last one
   /// shortened to land on t_end), each as Step(). With it, h is the first trial step and the
-  /// step then follows the error estimate between h_min and h_max; every rejected step is
-  /// counted in stats(). Throws as Step() does.
+  /// step then follows the error estimate between h_min and h_max, rejected steps counted in
+  /// stats() (dopri5 steps past t_end and interpolates there). Throws as Step() does.
   void Advance(State* state, double t_end, double h, const Eigen::VectorXd* extra_force = nullptr);
 
   /// Starts a new run from whatever state the next step gets: clears the statistics and any
