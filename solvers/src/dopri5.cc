@@ -347,6 +347,8 @@ Dopri5::Outcome Dopri5::Attempt(State* state, double h, const Eigen::VectorXd* e
 
 bool Dopri5::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
                      StepFailure* failure) {
+  // A fixed step leaves the dense output behind: a later Advance() starts from its state.
+  returned_valid_ = false;
   return Attempt(state, h, extra_force, failure, nullptr, nullptr) == Outcome::kAccepted;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 
-// Residual measures the integrators share (rattle.cc, generalized_alpha.cc). Private.
+// Residual measures the integrators share (rattle.cc, generalized_alpha.cc, dopri5.cc). Private.
 
 #include <Eigen/Core>
 #include <algorithm>

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <memory>
@@ -324,6 +325,24 @@ TEST(Dopri5, AdvanceFromAnotherStateStartsFromIt) {
       1.0, 1e-8);
   EXPECT_EQ(other.t, 1.0);
   EXPECT_LT(MaxDifference(other.x, fresh.state.x), 1e-12);
+}
+
+// Restart() clears the statistics, and the run after it repeats the first one bit for bit.
+TEST(Dopri5, RestartStartsANewRun) {
+  const Model model = DoublePendulum();
+  Dopri5 integrator(model);
+  IntegratorOptions policy;
+  policy.rtol = policy.atol = 1e-8;
+  integrator.set_options(policy);
+  State first = Released(model);
+  integrator.Advance(&first, 0.5, 1e-3);
+  const std::int64_t steps = integrator.stats().steps;
+  integrator.Restart();
+  State second = Released(model);
+  integrator.Advance(&second, 0.5, 1e-3);
+  EXPECT_EQ(integrator.stats().steps, steps);
+  EXPECT_EQ(second.x, first.x);
+  EXPECT_EQ(second.xdot, first.xdot);
 }
 
 constexpr double kBreak = 0.5;  // the time at which the force below breaks

@@ -13,6 +13,7 @@ namespace orthodyn {
 
 class Model;
 
+/// What Dopri5 does besides its step (IntegratorOptions sets the step policy).
 struct Dopri5Options {
   /// Newton corrections of the projection onto Φ(x) = 0 after a step; it stops at round-off
   /// (RattleOptions: every row within 4 floors, or within 64 floors once it stops falling), which
