@@ -131,23 +131,6 @@ void Rattle::RestoreStart(State* state) {
   ws_.scratch().x_factored.setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
-double Rattle::ResidualInFloors(int* worst_row) const {
-  const internal::SolverScratch& s = ws_.scratch();
-  Eigen::Index row_orth = 0, row_joint = 0;
-  const double orth =
-      s.phi_orth.size() ? s.phi_orth.cwiseAbs().maxCoeff(&row_orth) / kOrthonormalityFloor : 0.0;
-  const double joint = s.phi_joint.size()
-                           ? s.phi_joint.cwiseAbs().cwiseQuotient(s.phi_floor).maxCoeff(&row_joint)
-                           : 0.0;
-  // NaN compares false: a non-finite residual is reported as the worst
-  if (joint > orth || std::isnan(joint)) {
-    *worst_row = static_cast<int>(s.phi_orth.size() + row_joint);
-    return std::isnan(orth) ? orth : joint;
-  }
-  *worst_row = static_cast<int>(row_orth);
-  return orth;
-}
-
 // Rows 0 .. 6 nb − 1 are orthonormality rows, then the joint rows.
 std::string Rattle::ElementOfResidualRow(int row) const {
   const Model& model = this->model();
@@ -266,7 +249,8 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     residual = std::max(MaxAbs(ws.phi_orth), MaxAbs(ws.phi_joint.head(n_j)));
     two_ago = one_ago;
     one_ago = in_floors;
-    in_floors = ResidualInFloors(&worst_row);
+    in_floors = internal::ResidualInFloors(ws.phi_orth, kOrthonormalityFloor, ws.phi_joint,
+                                           ws.phi_floor, &worst_row);
     if (in_floors <= options_.newton_roundoff_factor) break;
     if (iterations >= 1 && one_ago > 1e3 * options_.newton_stagnation_factor) {
       contraction = std::max(contraction, std::min(in_floors / one_ago, 0.99));

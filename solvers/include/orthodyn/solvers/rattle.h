@@ -120,8 +120,6 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   void ReadCompliantRows(const State& state);
   /// Leaves the state as the step found it after a failure past the drift.
   void RestoreStart(State* state);
-  /// The worst row of the last Newton residual, in units of its round-off floor.
-  double ResidualInFloors(int* worst_row) const;
   std::string ElementOfResidualRow(int row) const;
 
   RattleOptions options_;
