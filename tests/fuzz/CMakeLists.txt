@@ -28,7 +28,8 @@ add_test(NAME fuzz.urdf_loader
     -DRUNS=60000
     -DMAX_TOTAL_TIME=120
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
-# A fixed seed and number of inputs: the test's verdict depends on the tree alone, and an input
-# it fails on is found again by the same command on any machine (a minute at CI's speed, capped
-# at two). Exploration runs with a random seed for longer (run_fuzzer.cmake's header).
+# A fixed seed and number of inputs: a bounded run (a minute at CI's speed, capped at two) that
+# explores about the same inputs each time; not bit for bit, since libFuzzer's coverage feedback
+# varies by a few edges between runs of one corpus. Exploration runs with a random seed for longer
+# (run_fuzzer.cmake's header).
 set_tests_properties(fuzz.urdf_loader PROPERTIES TIMEOUT 300 LABELS fuzz)

@@ -5,9 +5,9 @@
 #         -DARTIFACTS=<dir> [-DMAX_TOTAL_TIME=60] [-DSEED=1] [-DRUNS=60000] -P run_fuzzer.cmake
 #
 # and fails when the fuzzer exits non-zero: a crash, a sanitizer report, a leak, an input slower
-# than -timeout or heavier than -rss_limit_mb. With SEED (and RUNS) the run is the same sequence of
-# inputs on every machine; without them libFuzzer draws a seed and runs for MAX_TOTAL_TIME, which
-# is how to explore for longer:
+# than -timeout or heavier than -rss_limit_mb. With SEED (and RUNS) the run follows about the same
+# inputs each time; without them libFuzzer draws a seed and runs for MAX_TOTAL_TIME, which is how
+# to explore for longer:
 #
 #   cmake -DFUZZER=... (as above) -DMAX_TOTAL_TIME=3600 -P run_fuzzer.cmake
 
