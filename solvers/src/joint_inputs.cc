@@ -10,6 +10,9 @@ JointInputs::JointInputs(const Model& model, int num_groups) : model_(&model) {
   for (int j = 0; j < num_groups; ++j) {
     offsets_.push_back(total);
     total += static_cast<size_t>(model.row_group(j).num_bodies());
+    for (const BodyIndex b : model.row_group(j).bodies()) {
+      slot_body_.push_back(b == kWorld ? -1 : b.value());
+    }
   }
   x_ptrs_.assign(total, kWorldCoordinates);
   xdot_ptrs_.assign(total, kWorldVelocity);
@@ -22,20 +25,19 @@ void JointInputs::Bind(const Eigen::VectorXd& x, const Eigen::VectorXd* xdot, do
       reference_positions != nullptr && reference_positions->size() == model_->num_joint_positions()
           ? reference_positions->data()
           : nullptr;
-  for (int j = 0; j < num_groups(); ++j) {
-    const Joint& joint = model_->row_group(j);
-    const size_t off = offsets_[static_cast<size_t>(j)];
-    for (int k = 0; k < joint.num_bodies(); ++k) {
-      const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
-      const size_t i = off + static_cast<size_t>(k);
-      if (b == kWorld) {
-        x_ptrs_[i] = kWorldCoordinates;
-        xdot_ptrs_[i] = kWorldVelocity;
-      } else {
-        x_ptrs_[i] = x.data() + kBodyCoords * b.value();
-        xdot_ptrs_[i] = xdot != nullptr ? xdot->data() + kBodyCoords * b.value() : nullptr;
-      }
+  // The joints' bodies were read once, at construction (bodies() is behind a virtual call).
+  for (size_t i = 0; i < slot_body_.size(); ++i) {
+    const int b = slot_body_[i];
+    if (b < 0) {
+      x_ptrs_[i] = kWorldCoordinates;
+      xdot_ptrs_[i] = kWorldVelocity;
+    } else {
+      x_ptrs_[i] = x.data() + kBodyCoords * b;
+      xdot_ptrs_[i] = xdot != nullptr ? xdot->data() + kBodyCoords * b : nullptr;
     }
+  }
+  for (int j = 0; j < num_groups(); ++j) {
+    const size_t off = offsets_[static_cast<size_t>(j)];
     JointInput& in = inputs_[static_cast<size_t>(j)];
     in.t = t;
     in.x = x_ptrs_.data() + off;

@@ -29,6 +29,7 @@ class ORTHODYN_EXPORT JointInputs {
   const Model* model_;
   std::vector<const double*> x_ptrs_, xdot_ptrs_;
   std::vector<size_t> offsets_;
+  std::vector<int> slot_body_;  // per group slot: its body's index, −1 for the world
   std::vector<JointInput> inputs_;
 };
 
