@@ -22,6 +22,7 @@
 #include "orthodyn/solvers/joint_inputs.h"
 #include "orthodyn/solvers/kkt_structure.h"
 #include "orthodyn/solvers/tangent_kkt_solver.h"
+#include "testing/constraint_residuals.h"
 #include "testing/revolute_chain.h"
 #include "testing/scenes.h"
 
@@ -95,61 +96,13 @@ TEST(Dopri5, ConvergesAtOrderFiveAtFixedSteps) {
   }
 }
 
-// max |Φ| over the orthonormality and joint rows, and max |G ẋ| over the same rows (for the
-// orthonormality rows, the entries of RᵀṘ + ṘᵀR), evaluated independently of the integrator.
-struct Residuals {
-  double position = 0.0, velocity = 0.0;
-};
-
-Residuals ConstraintResiduals(const Model& model, const State& s) {
-  JointInputs inputs(model);
-  inputs.Bind(s.x, &s.xdot, s.t, &s.reference_positions);
-  Eigen::VectorXd phi_orth(kOrthonormalityRows * model.num_bodies());
-  Eigen::VectorXd phi_joint(model.num_joint_rows());
-  CalcOrthonormalityResiduals(s.x, phi_orth);
-  CalcJointResiduals(model, inputs, phi_joint);
-  TangentKktSolver kkt(model, MakeKktStructure(model));
-  kkt.Factorize(s.x, inputs, s.t);
-  Eigen::VectorXd g_xdot(model.num_joint_rows());
-  kkt.MultiplyJointJacobian(s.xdot, g_xdot);
-  Residuals r;
-  r.position = std::max(phi_orth.cwiseAbs().maxCoeff(), phi_joint.cwiseAbs().maxCoeff());
-  r.velocity = g_xdot.cwiseAbs().maxCoeff();
-  for (int b = 0; b < model.num_bodies(); ++b) {
-    const Mat3 W = s.R(BodyIndex(b)).transpose() * s.Xdot(BodyIndex(b)).leftCols<3>();
-    r.velocity = std::max(r.velocity, (W + W.transpose()).cwiseAbs().maxCoeff());
-  }
-  return r;
-}
-
-// The projection stops within a few round-off floors, ε (|G_i| |x| + max(1, |x|)) per row, a few
-// times 1e-16 for these scenes of unit size, and leaves |G ẋ| at the solve's round-off,
-// cond · ε |ẋ|; 1e-12 times the scale leaves a factor 100 on a condition number of 100. Without
-// the projection the drift after a step at h = 0.01 is the local error, about 1e-9 here.
+// The drift without projection after a step at h = 0.01 would be the local error, about 1e-9
+// here; with it the residuals stay at round-off (testing::ExpectConstraintsHoldEveryStep).
 void ExpectConstraintsHold(const Model& model, State s, double h, int steps, const char* what) {
   Dopri5 integrator(model);
-  double worst_position = 0.0, worst_velocity = 0.0;
-  for (int n = 0; n < steps; ++n) {
-    integrator.Step(&s, h);
-    const Residuals r = ConstraintResiduals(model, s);
-    const double x_scale = std::max(1.0, s.x.cwiseAbs().maxCoeff());
-    const double xdot_scale = std::max(1.0, s.xdot.cwiseAbs().maxCoeff());
-    ASSERT_LE(r.position, 1e-12 * x_scale) << what << " at step " << n;
-    ASSERT_LE(r.velocity, 1e-12 * xdot_scale) << what << " at step " << n;
-    worst_position = std::max(worst_position, r.position / x_scale);
-    worst_velocity = std::max(worst_velocity, r.velocity / xdot_scale);
-  }
-  const IntegratorStats& stats = integrator.stats();
-  std::printf(
-      "%s: max |Phi| / scale = %.3g (%.1f eps), max |G xdot| / scale = %.3g (%.1f eps); "
-      "projection iterations per step %.2f, factorizations per step %.2f\n",
-      what, worst_position, worst_position / kEpsilon, worst_velocity, worst_velocity / kEpsilon,
-      static_cast<double>(stats.newton_iterations) / static_cast<double>(stats.steps),
-      static_cast<double>(stats.numeric_factorizations) / static_cast<double>(stats.steps));
-  EXPECT_EQ(stats.steps, steps);
-  EXPECT_EQ(stats.rejected_steps, 0);
-  EXPECT_LE(stats.max_position_residual, 1e-12);
-  EXPECT_LE(stats.max_velocity_residual, 1e-12 * std::max(1.0, s.xdot.cwiseAbs().maxCoeff()));
+  const State end = testing::ExpectConstraintsHoldEveryStep(integrator, model, s, h, steps, what);
+  EXPECT_LE(integrator.stats().max_velocity_residual,
+            1e-12 * std::max(1.0, end.xdot.cwiseAbs().maxCoeff()));
 }
 
 TEST(Dopri5, ConstraintsHoldAfterEveryStepOfADoublePendulum) {
@@ -255,7 +208,7 @@ TEST(Dopri5, ErrorControlFollowsTheTolerance) {
     EXPECT_LT(error, 100.0 * tol) << "tol " << tol;
     EXPECT_EQ(run.stats.rejected_steps, run.stats.rejected_error) << "tol " << tol;
     EXPECT_LE(run.stats.max_position_residual, 1e-12);
-    const Residuals r = ConstraintResiduals(model, run.state);
+    const testing::ConstraintResidualsAt r = testing::ConstraintResiduals(model, run.state);
     EXPECT_LE(r.position, 1e-12);
     EXPECT_LE(r.velocity, 1e-12 * std::max(1.0, run.state.xdot.cwiseAbs().maxCoeff()));
   }
@@ -287,7 +240,7 @@ TEST(Dopri5, AdvanceToManyOutputTimesTakesTheStepsOfOne) {
     if (n % 20 == 7) {
       const State reference = RunFixed(model, start, t, 5e-4);
       worst_error = std::max(worst_error, MaxDifference(s.x, reference.x));
-      const Residuals r = ConstraintResiduals(model, s);
+      const testing::ConstraintResidualsAt r = testing::ConstraintResiduals(model, s);
       EXPECT_LE(r.position, 1e-12) << "t = " << t;
       EXPECT_LE(r.velocity, 1e-12 * std::max(1.0, s.xdot.cwiseAbs().maxCoeff())) << "t = " << t;
     }

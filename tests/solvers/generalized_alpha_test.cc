@@ -24,6 +24,7 @@
 #include "orthodyn/solvers/kkt_structure.h"
 #include "orthodyn/solvers/rattle.h"
 #include "orthodyn/solvers/tangent_kkt_solver.h"
+#include "testing/constraint_residuals.h"
 #include "testing/revolute_chain.h"
 #include "testing/scenes.h"
 #include "testing/shared_robots.h"
@@ -166,61 +167,9 @@ TEST_P(GeneralizedAlphaStiffChain, CompliantDampersOnOneGramBodiesAreStable) {
 INSTANTIATE_TEST_SUITE_P(Stiffness, GeneralizedAlphaStiffChain,
                          ::testing::Values(1e2, 1e4, 1e6, 1e8, 1e9));
 
-// The constraint residuals at the state itself, independently of the integrator's own account:
-// max |Φ| over the orthonormality and joint rows, and max |G ẋ| over the same rows (for the
-// orthonormality rows, the entries of RᵀṘ + ṘᵀR).
-struct Residuals {
-  double position = 0.0, velocity = 0.0;
-};
-
-Residuals ConstraintResiduals(const Model& model, const State& s) {
-  JointInputs inputs(model);
-  inputs.Bind(s.x, &s.xdot, s.t, &s.reference_positions);
-  Eigen::VectorXd phi_orth(kOrthonormalityRows * model.num_bodies());
-  Eigen::VectorXd phi_joint(model.num_joint_rows());
-  CalcOrthonormalityResiduals(s.x, phi_orth);
-  CalcJointResiduals(model, inputs, phi_joint);
-  TangentKktSolver kkt(model, MakeKktStructure(model));
-  kkt.Factorize(s.x, inputs, s.t);
-  Eigen::VectorXd g_xdot(model.num_joint_rows());
-  kkt.MultiplyJointJacobian(s.xdot, g_xdot);
-  Residuals r;
-  r.position = std::max(phi_orth.cwiseAbs().maxCoeff(), phi_joint.cwiseAbs().maxCoeff());
-  r.velocity = g_xdot.cwiseAbs().maxCoeff();
-  for (int b = 0; b < model.num_bodies(); ++b) {
-    const Mat3 W = s.R(BodyIndex(b)).transpose() * s.Xdot(BodyIndex(b)).leftCols<3>();
-    r.velocity = std::max(r.velocity, (W + W.transpose()).cwiseAbs().maxCoeff());
-  }
-  return r;
-}
-
-// Newton stops at a few round-off floors, ε (|G_i| |x| + max(1, |x|)) per row, a few times 1e-16
-// for these scenes of unit size; the projection leaves |G ẋ| at the solve's round-off,
-// cond · ε |ẋ|. 1e-12 times the scale (max(1, |x|) and max(1, |ẋ|)) leaves a factor 100 on a
-// condition number of 100.
 void ExpectConstraintsHold(const Model& model, State s, double h, int steps, const char* what) {
   GeneralizedAlpha integrator(model);
-  double worst_position = 0.0, worst_velocity = 0.0;
-  for (int n = 0; n < steps; ++n) {
-    integrator.Step(&s, h);
-    const Residuals r = ConstraintResiduals(model, s);
-    const double x_scale = std::max(1.0, s.x.cwiseAbs().maxCoeff());
-    const double xdot_scale = std::max(1.0, s.xdot.cwiseAbs().maxCoeff());
-    ASSERT_LE(r.position, 1e-12 * x_scale) << what << " at step " << n;
-    ASSERT_LE(r.velocity, 1e-12 * xdot_scale) << what << " at step " << n;
-    worst_position = std::max(worst_position, r.position / x_scale);
-    worst_velocity = std::max(worst_velocity, r.velocity / xdot_scale);
-  }
-  const IntegratorStats& stats = integrator.stats();
-  std::printf(
-      "%s: max |Φ| / scale = %.3g (%.1f ε), max |G ẋ| / scale = %.3g (%.1f ε); Newton "
-      "iterations per step %.2f, factorizations per step %.2f\n",
-      what, worst_position, worst_position / kEpsilon, worst_velocity, worst_velocity / kEpsilon,
-      static_cast<double>(stats.newton_iterations) / static_cast<double>(stats.steps),
-      static_cast<double>(stats.numeric_factorizations) / static_cast<double>(stats.steps));
-  EXPECT_EQ(stats.steps, steps);
-  EXPECT_EQ(stats.rejected_steps, 0);
-  EXPECT_LE(stats.max_position_residual, 1e-12 * std::max(1.0, s.x.cwiseAbs().maxCoeff()));
+  testing::ExpectConstraintsHoldEveryStep(integrator, model, s, h, steps, what);
 }
 
 TEST(GeneralizedAlpha, ConstraintsHoldAfterEveryStepOfASpinningTop) {
