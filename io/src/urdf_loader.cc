@@ -53,6 +53,10 @@ std::string ReadFile(const std::filesystem::path& path) {
   return text.str();
 }
 
+// Twice the longest sequence a UTF-8 lead byte announces (4): room for a step that starts on the
+// text's last byte, and one more from where it lands.
+constexpr size_t kUtf8MaxSequence = 8;
+
 }  // namespace
 
 UrdfInfo AddUrdfString(const std::string& xml, const JointRegistry& registry,
@@ -62,9 +66,15 @@ UrdfInfo AddUrdfString(const std::string& xml, const JointRegistry& registry,
   const std::string source(source_name);
   UrdfInfo info;
   info.source = source;
+  // TinyXML 2.6.2 (under both our document and urdfdom) steps over a UTF-8 sequence by the
+  // length its lead byte announces, without looking for the terminating NUL: a lead byte at the
+  // end of the text makes it read past the string. NULs after the text keep every such step
+  // inside the buffer, where the parser then sees the end.
+  const std::string padded = xml + std::string(kUtf8MaxSequence, '\0');
   // the three stages: the text, the tree, the model
-  const internal::UrdfDocument doc(xml, source);
-  const urdf::ModelInterfaceSharedPtr urdf = internal::ParseWithUrdfdom(xml, doc, &info.warnings);
+  const internal::UrdfDocument doc(padded, source);
+  const urdf::ModelInterfaceSharedPtr urdf =
+      internal::ParseWithUrdfdom(padded, doc, &info.warnings);
   const internal::UnlinkOnExit unlink{urdf.get()};
   info.robot_name = urdf->getName();
   internal::UrdfTree tree = internal::BuildUrdfTree(*urdf, doc, options, &info);
