@@ -278,24 +278,7 @@ Dopri5::Outcome Dopri5::Attempt(State* state, double h, const Eigen::VectorXd* e
       err_x_.noalias() += (h * kE[i]) * kx_[static_cast<size_t>(i)];
       err_v_.noalias() += (h * kE[i]) * kv_[static_cast<size_t>(i)];
     }
-    // The tolerances of IntegratorOptions: a velocity error counts by what it moves the
-    // positions over the step (atol / h), as for the step-doubling estimate.
-    *err = 0.0;
-    *worst = 0;
-    const double rtol = options().rtol;
-    auto measure = [&](const Eigen::VectorXd& e, const Eigen::VectorXd& start,
-                       const Eigen::VectorXd& end, Eigen::Index offset, double atol) {
-      for (Eigen::Index i = 0; i < e.size(); ++i) {
-        const double scale = atol + rtol * std::max(std::abs(start(i)), std::abs(end(i)));
-        const double ratio = std::abs(e(i)) / scale;
-        if (!(ratio <= *err)) {
-          *err = ratio;
-          *worst = offset + i;
-        }
-      }
-    };
-    measure(err_x_, state->x, stage_.x, 0, options().atol);
-    measure(err_v_, state->xdot, stage_.xdot, state->x.size(), options().atol / h);
+    *err = ErrorInTolerances(err_x_, err_v_, *state, stage_, h, worst);
     if (std::isnan(*err)) {
       FillNotFinite(model, err_x_.allFinite() ? err_v_ : err_x_, t,
                     "the error estimate of the step is", failure);

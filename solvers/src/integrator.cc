@@ -70,6 +70,32 @@ void Integrator::CheckStep(const State& state, double h, const Eigen::VectorXd* 
   }
 }
 
+double Integrator::ErrorInTolerances(const Eigen::VectorXd& error_x,
+                                     const Eigen::VectorXd& error_xdot, const State& start,
+                                     const State& end, double h, Eigen::Index* worst) const {
+  // Velocities are index-2 unknowns of the constrained equations: near a singular configuration
+  // Newton fixes the positions only to about √ε, and that error divided by the step appears in
+  // ẋ, so an absolute velocity tolerance would demand ever smaller steps for a floor no step can
+  // lower. As in RADAU5's treatment of higher-index variables, a velocity error counts by what it
+  // moves the positions over the step: its absolute tolerance is atol / h.
+  double err = 0.0;
+  *worst = 0;
+  auto measure = [&](const Eigen::VectorXd& e, const Eigen::VectorXd& from,
+                     const Eigen::VectorXd& to, Eigen::Index offset, double atol) {
+    for (Eigen::Index i = 0; i < e.size(); ++i) {
+      const double scale = atol + options_.rtol * std::max(std::abs(from(i)), std::abs(to(i)));
+      const double ratio = std::abs(e(i)) / scale;
+      if (!(ratio <= err)) {  // NaN compares false: a non-finite error is the worst
+        err = ratio;
+        *worst = offset + i;
+      }
+    }
+  };
+  measure(error_x, start.x, end.x, 0, options_.atol);
+  measure(error_xdot, start.xdot, end.xdot, start.x.size(), options_.atol / h);
+  return err;
+}
+
 void Integrator::CountRejection(const StepFailure& failure) {
   ++stats_.rejected_steps;
   switch (failure.kind) {
@@ -140,6 +166,7 @@ void Integrator::AdvanceControlled(State* state, double t_end, double h, double 
   if (start_ == nullptr) {
     start_ = std::make_unique<State>(*state);
     big_ = std::make_unique<State>(*state);
+    difference_ = std::make_unique<State>(*state);
   }
   while (t_end - state->t > TimeRoundoff(state->t)) {
     const double remaining = t_end - state->t;
@@ -190,28 +217,11 @@ double Integrator::ControlledStep(State* state, double h, double h_min,
     stats_.steps = steps_before + 2;
     // Richardson: the two half steps' error is (y_h − y_{h/2}) / (2^p − 1) to leading order.
     const double richardson = 1.0 / (std::ldexp(1.0, p) - 1.0);
-    double err = 0.0;
+    difference_->x = richardson * (state->x - big_->x);
+    difference_->xdot = richardson * (state->xdot - big_->xdot);
     Eigen::Index worst = 0;
-    // Velocities are index-2 unknowns of the constrained equations: near a singular
-    // configuration Newton fixes the positions only to about √ε, and that error divided by the
-    // step appears in ẋ, so an absolute velocity tolerance would demand ever smaller steps for a
-    // floor no step can lower. As in RADAU5's treatment of higher-index variables, a velocity
-    // error counts by what it moves the positions over the step: its absolute tolerance is
-    // atol / h.
-    auto measure = [&](const Eigen::VectorXd& fine, const Eigen::VectorXd& coarse,
-                       Eigen::Index offset, double atol) {
-      for (Eigen::Index i = 0; i < fine.size(); ++i) {
-        const double scale =
-            atol + options_.rtol * std::max(std::abs(fine(i)), std::abs(coarse(i)));
-        const double e = richardson * std::abs(fine(i) - coarse(i)) / scale;
-        if (!(e <= err)) {
-          err = e;
-          worst = offset + i;
-        }
-      }
-    };
-    measure(state->x, big_->x, 0, options_.atol);
-    measure(state->xdot, big_->xdot, state->x.size(), options_.atol / h);
+    const double err =
+        ErrorInTolerances(difference_->x, difference_->xdot, *start_, *state, h, &worst);
     if (err <= 1.0) {
       stats_.min_step = stats_.min_step == 0.0 ? 0.5 * h : std::min(stats_.min_step, 0.5 * h);
       stats_.max_step = std::max(stats_.max_step, 0.5 * h);

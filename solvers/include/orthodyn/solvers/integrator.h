@@ -117,6 +117,12 @@ class ORTHODYN_EXPORT Integrator {
   /// the error by step doubling; a method with an embedded estimate overrides it.
   virtual double ControlledStep(State* state, double h, double h_min,
                                 const Eigen::VectorXd* extra_force);
+  /// The local error (e_x, e_ẋ) of a step from `start` to `end` in units of the tolerances: the
+  /// largest |e_i| / (atol_i + rtol max(|start_i|, |end_i|)), its entry of (x, ẋ) in `worst`.
+  /// A velocity's atol is atol / h (see the definition).
+  double ErrorInTolerances(const Eigen::VectorXd& error_x, const Eigen::VectorXd& error_xdot,
+                           const State& start, const State& end, double h,
+                           Eigen::Index* worst) const;
   /// Counts a rejected attempt in stats_, by its kind.
   void CountRejection(const StepFailure& failure);
   [[noreturn]] void ThrowBelowMinimum(const StepFailure& failure, double h, double h_min) const;
@@ -136,7 +142,8 @@ class ORTHODYN_EXPORT Integrator {
   const Model* model_;
   IntegratorOptions options_;
   bool started_ = false;
-  std::unique_ptr<State> start_, big_;  // error control: the step's start, the single step
+  // Step doubling: the step's start, the single step, and the difference of the two ends.
+  std::unique_ptr<State> start_, big_, difference_;
 };
 
 /// The integrators available by name: "rattle", "generalized-alpha", "dopri5".
