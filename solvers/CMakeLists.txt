@@ -4,6 +4,7 @@ orthodyn_add_room(solvers DEPENDS joints SOURCES
   src/batch.cc
   src/check_sizes.cc
   src/cholmod_solver.cc
+  src/constraint_hessian.cc
   src/dopri5.cc
   src/simplicial_cholesky.cc
   src/forward_dynamics.cc

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "orthodyn/core/error.h"
@@ -103,10 +106,49 @@ void Joint::DoCalcRelativeVelocity(Eigen::Ref<const Eigen::VectorXd>,
 
 void Joint::DoCalcNu(const JointInput&, Eigen::Ref<Eigen::VectorXd> nu) const { nu.setZero(); }
 
-void Joint::DoAddHessianContraction(const JointInput&, Eigen::Ref<const Eigen::VectorXd>,
-                                    Eigen::Ref<Eigen::MatrixXd>) const {
-  throw std::logic_error(
-      fmt::format("joint '{}' (type '{}') does not provide its Hessian", name(), type_name()));
+void Joint::DoAddHessianContraction(const JointInput& in, Eigen::Ref<const Eigen::VectorXd> mu,
+                                    Eigen::Ref<Eigen::MatrixXd> H) const {
+  // Room on the stack for what a joint's Jacobian can be here: a coupling of two two-body
+  // joints has 4 bodies.
+  constexpr int kMaxBodies = 4;
+  constexpr int kMaxRows = 6;
+  const int nb = num_bodies();
+  const int m = num_rows();
+  if (nb > kMaxBodies || m > kMaxRows) {
+    throw std::logic_error(fmt::format(
+        "joint '{}' (type '{}') does not provide its Hessian, and with {} rows on {} bodies it is "
+        "larger than its differences are formed for ({} rows on {} bodies)",
+        name(), type_name(), m, nb, kMaxRows, kMaxBodies));
+  }
+  Eigen::Matrix<double, kBodyCoords, Eigen::Dynamic, 0, kBodyCoords, kMaxBodies> X(kBodyCoords, nb);
+  std::array<const double*, kMaxBodies> pointers{};
+  for (int k = 0; k < nb; ++k) {
+    X.col(k) = Eigen::Map<const Vec12>(in.x[k]);
+    pointers[static_cast<size_t>(k)] = X.col(k).data();
+  }
+  JointInput shifted = in;
+  shifted.x = pointers.data();
+  using Jacobian =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kBodyCoords * kMaxBodies>;
+  Jacobian plus(m, kBodyCoords * nb), minus(m, kBodyCoords * nb);
+  // Central differences of Gᵀμ: at δ = ε^(1/3) max(1, |x|) the truncation, O(δ²), and the
+  // rounding, O(ε/δ), balance at about ε^(2/3) relative, which keeps Newton quadratic to that
+  // level and fast below it.
+  const double cbrt_epsilon = std::cbrt(std::numeric_limits<double>::epsilon());
+  for (int k = 0; k < nb; ++k) {
+    if (bodies()[static_cast<size_t>(k)] == kWorld) continue;  // fixed: no motion to follow
+    for (int c = 0; c < kBodyCoords; ++c) {
+      double& coordinate = X(c, k);
+      const double original = coordinate;
+      const double delta = cbrt_epsilon * std::max(1.0, std::abs(original));
+      coordinate = original + delta;
+      DoCalcJacobian(shifted, plus);
+      coordinate = original - delta;
+      DoCalcJacobian(shifted, minus);
+      coordinate = original;
+      H.col(kBodyCoords * k + c).noalias() += (plus - minus).transpose() * mu / (2.0 * delta);
+    }
+  }
 }
 
 }  // namespace orthodyn

@@ -54,7 +54,8 @@ Vec3 WorldPointVelocity(const State& state, BodyIndex b, const Vec3& p) {
 
 // g = q − q₀ on a joint whose velocities are the rates of its positions, so that ∂g/∂x restricted
 // to the joint's admissible motions is its velocity map V: the force Gᵀλ is then Vᵀτ, the effort
-// the explicit element applies, with τ = λ.
+// the explicit element applies, with τ = λ. Joints give V only at a point, so the Hessian
+// contraction is Joint's default, differences of G = V.
 class JointCoordinateRows final : public CompliantRows {
  public:
   JointCoordinateRows(const std::string& element, const Joint& joint, double stiffness,
@@ -75,7 +76,6 @@ class JointCoordinateRows final : public CompliantRows {
     joint_->CalcVelocityMapBias(in, gamma);
     gamma = -gamma;
   }
-
   const Joint* joint_;
   Eigen::VectorXd rest_;
 };
@@ -108,6 +108,27 @@ class PointDistanceRow final : public CompliantRows {
       const double sign = k == 0 ? -1.0 : 1.0;
       for (int c = 0; c < 4; ++c) {
         G.block<1, 3>(0, kBodyCoords * k + 3 * c) = (sign * p(c)) * n.transpose();
+      }
+    }
+  }
+  // With d = J x (J = [−p̄_aᵀ ⊗ I₃, p̄_bᵀ ⊗ I₃], p̄ the homogeneous points), ∇²L = Jᵀ P J with
+  // P = (I − n nᵀ) / L; at L = 0 the direction, and with it the curvature, is undefined, as is G.
+  void DoAddHessianContraction(const JointInput& in, Eigen::Ref<const Eigen::VectorXd> mu,
+                               Eigen::Ref<Eigen::MatrixXd> H) const override {
+    const Vec3 d = Separation(in);
+    const double L = d.norm();
+    if (!(L > 0.0)) return;
+    const Vec3 n = d / L;
+    const Mat3 P = (mu(0) / L) * (Mat3::Identity() - n * n.transpose());
+    const Eigen::Vector4d p[2] = {-Homogeneous(point_a_), Homogeneous(point_b_)};
+    for (int k = 0; k < 2; ++k) {
+      for (int l = 0; l < 2; ++l) {
+        for (int c = 0; c < 4; ++c) {
+          for (int e = 0; e < 4; ++e) {
+            H.block<3, 3>(kBodyCoords * k + 3 * c, kBodyCoords * l + 3 * e) +=
+                (p[k](c) * p[l](e)) * P;
+          }
+        }
       }
     }
   }

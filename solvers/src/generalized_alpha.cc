@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "constraint_hessian.h"
+#include "gmres.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/invariants.h"
 #include "orthodyn/core/model.h"
@@ -23,6 +25,10 @@ constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 // up to 32 rounded terms in the built-in joints, times 2 for the rounding of x): a residual
 // within this many floors that has stopped falling is round-off, as in RattleOptions.
 constexpr double kStagnationFloors = 64.0;
+// β' S₀ H is small against the identity wherever the step resolves the bodies' motion (it is
+// about h² times the reactions' curvature over the mass), and GMRES then needs a few vectors; a
+// step where it is not gets the best correction this many vectors give, and Newton goes on.
+constexpr int kMaxKrylovVectors = 20;
 
 using internal::MaxAbs;
 using internal::OrthonormalityVelocityResidual;
@@ -104,6 +110,18 @@ GeneralizedAlpha::GeneralizedAlpha(const Model& model, GeneralizedAlphaOptions o
   }
   g_dot_.setZero(structure.num_rows);
   g_xddot_.setZero(structure.num_rows);
+  if (options_.newton_hessian != NewtonHessian::kNever) {
+    hessian_ = std::make_unique<internal::ConstraintHessian>(model, structure.num_groups);
+    gmres_ = std::make_unique<internal::Gmres>(n, kMaxKrylovVectors);
+    Lambda_.assign(static_cast<size_t>(model.num_bodies()), Mat3::Zero());
+    for (Eigen::VectorXd* v :
+         {&step_change_, &hessian_product_, &response_, &correction_, &newton_rhs_}) {
+      v->setZero(n);
+    }
+    mu_scratch_.setZero(structure.num_rows);
+    zero_orth_.setZero(kOrthonormalityRows * model.num_bodies());
+    zero_joint_.setZero(structure.num_rows);
+  }
 }
 
 GeneralizedAlpha::~GeneralizedAlpha() = default;
@@ -233,6 +251,36 @@ void GeneralizedAlpha::FillNewtonFailure(int iterations, double in_floors, int w
       options_.newton_tolerance);
 }
 
+void GeneralizedAlpha::AddHessianTerm(double beta_h, double floor) {
+  internal::SolverScratch& ws = ws_.scratch();
+  ws.kkt.RecoverLambda(xddot_next_, ws.f, ws_.mu, &Lambda_);
+  hessian_->Assemble(ws.inputs, ws_.mu, Lambda_);
+  // u = S(f + β' H (u − ẍ^k), s) with S the factor's solve; as u = u₀ + w with u₀ = S(f, s),
+  // (I − β' S₀ H) w = β' S₀ H (u₀ − ẍ^k), S₀ the solve with s = 0.
+  step_change_ = xddot_next_ - xddot_;
+  auto times_s0_h = [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::VectorXd* out) {
+    hessian_->Multiply(v, &hessian_product_);
+    hessian_product_ *= beta_h;
+    ws.kkt.Solve(hessian_product_, zero_orth_, zero_joint_, out, &mu_scratch_);
+  };
+  times_s0_h(step_change_, &response_);
+  // w moves x by β' w: what GMRES leaves in it, at most β' ‖residual‖, stays below the round-off
+  // of x.
+  const double tolerance = 0.1 * floor / beta_h;
+  if (!(response_.norm() > tolerance)) return;
+  auto apply = [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::VectorXd* out) {
+    times_s0_h(v, &newton_rhs_);
+    *out = v - newton_rhs_;
+  };
+  gmres_->Solve(apply, response_, tolerance, &correction_);
+  // The same u once more through the full right-hand side, for the multipliers that go with it.
+  step_change_ += correction_;
+  hessian_->Multiply(step_change_, &hessian_product_);
+  newton_rhs_ = ws.f;
+  newton_rhs_.noalias() += beta_h * hessian_product_;
+  ws.kkt.Solve(newton_rhs_, ws.s_orth, ws.s_joint, &xddot_next_, &ws_.mu);
+}
+
 bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
                                StepFailure* failure) {
   const Model& model = this->model();
@@ -286,6 +334,8 @@ bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* ex
   // iteration the error settles at e / (1 − ρ). ρ is measured far above the floors.
   double contraction = 0.0;
   int worst = 0;
+  bool use_hessian = options_.newton_hessian == NewtonHessian::kAlways;
+  double last_change = 0.0, change_before = 0.0;
   for (;;) {
     trial_.x = x_pred_;
     trial_.x.noalias() += beta_h * xddot_;
@@ -304,6 +354,7 @@ bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* ex
       orth_floor_ = kEpsilon * (2.0 + spread);
       change_floor_ = kEpsilon * coordinate_scale;
       residual = std::max(MaxAbs(ws.phi_orth), MaxAbs(ws.phi_joint.head(n_j)));
+      if (options_.newton_observer) options_.newton_observer(iterations, residual, change_);
       two_ago = one_ago;
       one_ago = in_floors;
       double rows_in_floors = 0.0;
@@ -332,6 +383,10 @@ bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* ex
           iterations + std::log(options_.newton_tolerance / in_floors) / std::log(contraction) >
               options_.max_newton_iterations;
       const bool diverging = iterations >= 2 && in_floors >= one_ago;
+      if (hessian_ != nullptr && iterations >= 2 &&
+          last_change > kSlowNewtonContraction * change_before) {
+        use_hessian = true;
+      }
       if (iterations >= options_.max_newton_iterations || hopeless || diverging ||
           !std::isfinite(in_floors)) {
         FillNewtonFailure(iterations, in_floors, worst, residual, t, failure);
@@ -376,6 +431,11 @@ bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* ex
       }
     }
     ws.kkt.Solve(ws.f, ws.s_orth, ws.s_joint, &xddot_next_, &ws_.mu);
+    if (use_hessian && xddot_next_.allFinite()) {
+      const double coordinate_scale =
+          std::max(1.0, MaxAbs(trial_.x)) + beta_h * MaxAbs(xddot_next_);
+      AddHessianTerm(beta_h, kEpsilon * coordinate_scale);
+    }
     ++iterations;
     if (!xddot_next_.allFinite()) {
       Eigen::Index first = 0;
@@ -392,6 +452,8 @@ bool GeneralizedAlpha::TryStep(State* state, double h, const Eigen::VectorXd* ex
       return false;
     }
     change_ = beta_h * (xddot_next_ - xddot_).cwiseAbs().maxCoeff(&change_coordinate_);
+    change_before = last_change;
+    last_change = change_;
     xddot_.swap(xddot_next_);
   }
   stats_.newton_iterations += iterations;

@@ -144,13 +144,15 @@ TEST(UrdfMimic, ResidualJacobianAndGammaOffTheCoupling) {
     const State sp = place(q + h * v, v), sm = place(q - h * v, v);
     const Eigen::VectorXd xddot = (sp.xdot - sm.xdot) / (2 * h);
     EXPECT_NEAR((G * stacked(xddot))(0), gamma, 1e-7 * (1.0 + std::abs(gamma)));
-    EXPECT_THROW(block(s,
-                       [&](const JointInput& in) {
-                         Eigen::MatrixXd H = Eigen::MatrixXd::Zero(G.cols(), G.cols());
-                         coupling.AddHessianContraction(in, Eigen::VectorXd::Ones(1), H);
-                         return 0;
-                       }),
-                 std::logic_error);
+    // The coupling's Hessian is Joint's default, differences of G: along an admissible motion
+    // ẋᵀ H ẋ = ẋᵀ ∇²Φ ẋ = −γ (μ = 1), against the γ of the joints' closed forms.
+    const Eigen::MatrixXd H = block(s, [&](const JointInput& in) {
+      Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(G.cols(), G.cols());
+      coupling.AddHessianContraction(in, Eigen::VectorXd::Ones(1), hessian);
+      return hessian;
+    });
+    const Eigen::VectorXd xdot = stacked(s.xdot);
+    EXPECT_NEAR(xdot.dot(H * xdot), -gamma, 1e-7 * (1.0 + std::abs(gamma)));
   }
 }
 

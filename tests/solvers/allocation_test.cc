@@ -159,21 +159,28 @@ TEST_P(AllocationByFactorization, RattleStepsAndForwardDynamicsAllocateNothing) 
 
 // Generalized-α's Newton iteration factors at every iterate and keeps its acceleration history in
 // buffers sized at construction.
+// With the constraint Hessians in Newton's matrix (always, and at a step of 10 ms, where GMRES
+// has corrections to make), the Hessians' blocks and GMRES's basis are sized at construction too.
 TEST_P(AllocationByFactorization, GeneralizedAlphaStepsAllocateNothing) {
   const Model model = BusyChain();
-  State s = MovingBusyChain(model);
-  WorkspaceOptions options;
-  options.schur_factorization = GetParam();
-  GeneralizedAlphaOptions method;
-  method.track_energy = true;
-  GeneralizedAlpha integrator(model, method, options);
-  ASSERT_EQ(integrator.workspace().schur_factorization(), GetParam());
-  const Eigen::VectorXd effort = Eigen::VectorXd::Constant(model.num_coordinates(), 0.01);
-  integrator.Step(&s, 1e-3, &effort);  // the first step sizes CHOLMOD's own workspaces
-  const long before = HeapAllocations();
-  for (int n = 0; n < 200; ++n) integrator.Step(&s, 1e-3, &effort);
-  EXPECT_EQ(HeapAllocations() - before, 0);
-  EXPECT_EQ(integrator.stats().steps, 201);
+  for (NewtonHessian hessian : {NewtonHessian::kWhenSlow, NewtonHessian::kAlways}) {
+    for (double h : {1e-3, 1e-2}) {
+      State s = MovingBusyChain(model);
+      WorkspaceOptions options;
+      options.schur_factorization = GetParam();
+      GeneralizedAlphaOptions method;
+      method.track_energy = true;
+      method.newton_hessian = hessian;
+      GeneralizedAlpha integrator(model, method, options);
+      ASSERT_EQ(integrator.workspace().schur_factorization(), GetParam());
+      const Eigen::VectorXd effort = Eigen::VectorXd::Constant(model.num_coordinates(), 0.01);
+      integrator.Step(&s, h, &effort);  // the first step sizes CHOLMOD's own workspaces
+      const long before = HeapAllocations();
+      for (int n = 0; n < 200; ++n) integrator.Step(&s, h, &effort);
+      EXPECT_EQ(HeapAllocations() - before, 0) << "h = " << h;
+      EXPECT_EQ(integrator.stats().steps, 201);
+    }
+  }
   EXPECT_GT(model.num_compliant_rows(), 0);  // the compliant rows' path is the one exercised
 }
 

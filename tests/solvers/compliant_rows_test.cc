@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
 #include <string>
 
 #include "orthodyn/core/error.h"
@@ -12,6 +15,7 @@
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
 #include "orthodyn/joints/registry.h"
+#include "orthodyn/solvers/joint_inputs.h"
 #include "orthodyn/solvers/rattle.h"
 #include "testing/spring_chain.h"
 
@@ -20,6 +24,7 @@ namespace {
 
 constexpr int kBodies = testing::kSpringChainBodies;
 constexpr double kStep = 1e-3;
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 
 using testing::SpringChain;
 
@@ -102,6 +107,89 @@ TEST(StiffChainExplicit, StiffSpringsFailWithTheTimeAndTheElement) {
 
 TEST(StiffChainExplicit, StiffDampersFailWithTheTimeAndTheElement) {
   ExpectExplicitFailure(SpringChain(1e2, 1e4, 1e-3, ForcePath::kExplicit), "dampers");
+}
+
+// A link on a revolute joint and one on a universal joint below it, each joint with a
+// spring-damper, and a point spring
+// from the second link to the world: one compliant group of each kind.
+Model SprungLinks() {
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  ModelBuilder builder;
+  const Mat3 inertia = Vec3(0.1, 0.2, 0.3).asDiagonal();
+  const BodyIndex a = builder.AddBody(Body("a", 1.0, Vec3(0.0, 0.0, -0.3), inertia));
+  const BodyIndex b = builder.AddBody(Body("b", 2.0, Vec3(0.1, 0.0, -0.2), inertia));
+  JointSpec hinge;
+  hinge.name = "hinge";
+  hinge.type = "revolute";
+  hinge.bodies = {kWorld, a};
+  hinge.axis = Vec3(0.0, 0.6, 0.8);
+  const JointIndex first = builder.AddJoint(registry.Create(hinge));
+  JointSpec cross;
+  cross.name = "cross";
+  cross.type = "universal";
+  cross.bodies = {a, b};
+  cross.X_PJ.col(3) = Vec3(0.0, 0.0, -0.6);
+  const JointIndex second = builder.AddJoint(registry.Create(cross));
+  builder.AddForceElement(std::make_unique<JointSpringDamper>("hinge spring", first, 50.0, 2.0,
+                                                              Eigen::VectorXd::Zero(1)));
+  builder.AddForceElement(std::make_unique<JointSpringDamper>("cross spring", second, 30.0, 1.0,
+                                                              Eigen::VectorXd::Zero(2)));
+  builder.AddForceElement(std::make_unique<PointSpringDamper>(
+      "tether", b, Vec3(0.2, 0.1, 0.0), kWorld, Vec3(1.0, 0.5, 0.0), 80.0, 0.5, 0.7));
+  return std::move(builder).Build();
+}
+
+// Newton's matrix in generalized-α uses each compliant group's Hessian contraction: the point
+// spring's in closed form, the joint springs' by Joint's default differences of G. Both against
+// central differences of Gᵀμ at a configuration off the manifold (Newton's iterates are), with
+// the error bound of the joint conformance suite (joint_conformance.h): per difference of step
+// h, |μ|₁ (M h²/6 + δ/h) with δ = 64 ε s², M = 64 s⁴, s = 1 + |x|∞, here for the test's h = 1e-5
+// and the default's h = ε^(1/3) together.
+TEST(CompliantRows, HessianContractionsMatchDifferencesOfTheirForces) {
+  const Model model = SprungLinks();
+  ASSERT_EQ(model.num_compliant_groups(), 3);
+  const JointSpace space(model);
+  State state(model);
+  space.SetState(Eigen::Vector3d(0.4, 0.3, -0.2), Eigen::Vector3d(1.0, -0.5, 0.3), &state);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (Eigen::Index i = 0; i < state.x.size(); ++i) state.x(i) += 0.1 * uniform(rng);
+  const double s = 1.0 + state.x.cwiseAbs().maxCoeff();
+  const double delta = 64 * kEpsilon * s * s, third = 64 * std::pow(s, 4);
+  auto bound = [&](double h) { return third * h * h / 6 + delta / h; };
+  const int groups = model.num_joints() + model.num_compliant_groups();
+  for (int g = model.num_joints(); g < groups; ++g) {
+    const Joint& rows = model.row_group(g);
+    const int n = kBodyCoords * rows.num_bodies();
+    Eigen::VectorXd mu(rows.num_rows());
+    for (Eigen::Index i = 0; i < mu.size(); ++i) mu(i) = uniform(rng);
+    auto force = [&](const Eigen::VectorXd& x) {
+      JointInputs inputs(model, groups);
+      inputs.Bind(x, &state.xdot, 0.0);
+      Eigen::MatrixXd G(rows.num_rows(), n);
+      rows.CalcJacobian(inputs.input(g), G);
+      return Eigen::VectorXd(G.transpose() * mu);
+    };
+    JointInputs inputs(model, groups);
+    inputs.Bind(state.x, &state.xdot, 0.0);
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+    rows.AddHessianContraction(inputs.input(g), mu, H);
+    const double h = 1e-5;
+    const double tolerance = mu.lpNorm<1>() * (bound(h) + bound(std::cbrt(kEpsilon)));
+    for (int k = 0; k < rows.num_bodies(); ++k) {
+      const BodyIndex b = rows.bodies()[static_cast<size_t>(k)];
+      if (b == kWorld) continue;
+      for (int c = 0; c < kBodyCoords; ++c) {
+        Eigen::VectorXd plus = state.x, minus = state.x;
+        plus(kBodyCoords * b.value() + c) += h;
+        minus(kBodyCoords * b.value() + c) -= h;
+        const Eigen::VectorXd column = (force(plus) - force(minus)) / (2 * h);
+        const double error = (H.col(kBodyCoords * k + c) - column).cwiseAbs().maxCoeff();
+        EXPECT_LE(error, tolerance)
+            << model.RowGroupLabel(g) << ", body " << k << ", coordinate " << c;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -225,6 +225,48 @@ TEST(GeneralizedAlpha, AFailedStepThrowsWithTheTimeAndTheElementAndLeavesTheStat
               static_cast<long long>(patient.stats().rejected_steps));
 }
 
+// Newton's changes of x in one step of the spinning heavy top at h = 0.02 (it turns 0.4 rad per
+// step), with and without the constraint Hessians.
+std::vector<double> NewtonChanges(NewtonHessian newton_hessian) {
+  const Model model = testing::HeavyTop();
+  State s = testing::SpinningTop(model);
+  GeneralizedAlphaOptions options;
+  options.newton_hessian = newton_hessian;
+  options.max_newton_iterations = 60;
+  std::vector<double> changes;
+  options.newton_observer = [&](int, double, double change) { changes.push_back(change); };
+  GeneralizedAlpha integrator(model, options);
+  integrator.Step(&s, 0.02);
+  changes.clear();  // the second step, which starts from the history
+  integrator.Step(&s, 0.02);
+  for (double c : changes)
+    std::printf("%s %.3e\n", newton_hessian == NewtonHessian::kAlways ? "newton" : "fixed", c);
+  return changes;
+}
+
+// The order of convergence from three successive changes c of the iterates, log(c₃/c₂) /
+// log(c₂/c₁), over the first three that stand above 1000 round-off floors of x (ε, |x| ≤ 1 here).
+double ConvergenceOrder(const std::vector<double>& changes) {
+  std::vector<double> clear;
+  for (double c : changes) {
+    if (c > 1e3 * kEpsilon) clear.push_back(c);
+  }
+  EXPECT_GE(clear.size(), 3u);
+  if (clear.size() < 3) return 0.0;
+  return std::log(clear[2] / clear[1]) / std::log(clear[1] / clear[0]);
+}
+
+// The top's reactions (its orthonormality stresses at 20 rad/s, the pivot's force) make the
+// iteration without Hessians contract only linearly, at about β' |∇²Φ λ| / m, here 0.04; with
+// them the iteration is Newton's, of order 2.
+TEST(GeneralizedAlpha, NewtonWithTheConstraintHessiansConvergesQuadratically) {
+  const double newton = ConvergenceOrder(NewtonChanges(NewtonHessian::kAlways));
+  const double fixed = ConvergenceOrder(NewtonChanges(NewtonHessian::kNever));
+  std::printf("order of convergence: %.2f with the Hessians, %.2f without\n", newton, fixed);
+  EXPECT_GT(newton, 1.8);
+  EXPECT_LT(fixed, 1.3);
+}
+
 // The stored a_n approximates ẍ(t_n + (α_m − α_f) h), so a step of another size must rescale its
 // offset from ẍ_n (generalized_alpha.h); without that every change of h costs an O(h) error in a
 // and the method falls to first order (measured: order 0.95 at ρ∞ = 0.2, where α_m − α_f = −0.5).

@@ -143,8 +143,11 @@ class ORTHODYN_EXPORT Joint {
   virtual void DoCalcJacobian(const JointInput& in, Eigen::Ref<Eigen::MatrixXd> G) const = 0;
   virtual void DoCalcGamma(const JointInput& in, Eigen::Ref<Eigen::VectorXd> gamma) const = 0;
   virtual void DoCalcNu(const JointInput& in, Eigen::Ref<Eigen::VectorXd> nu) const;
-  /// The default throws std::logic_error naming the joint: a joint that does not provide its
-  /// Hessian cannot be used by the implicit integrators.
+  /// The default forms it from central differences of the Jacobian (2 × 12 evaluations per
+  /// moving body, accurate to about ε^(2/3) relative: enough for Newton's matrix, which is all the
+  /// integrators use it for); a joint that has it in closed form should override this. It throws
+  /// std::logic_error for a joint of more than 6 rows or 4 bodies, the most its differences are
+  /// formed for without allocating.
   virtual void DoAddHessianContraction(const JointInput& in, Eigen::Ref<const Eigen::VectorXd> mu,
                                        Eigen::Ref<Eigen::MatrixXd> H) const;
   /// Joint-coordinate hooks; the defaults throw std::logic_error naming the joint, and are only

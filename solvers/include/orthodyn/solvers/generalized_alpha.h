@@ -2,7 +2,10 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "orthodyn/core/state.h"
 #include "orthodyn/export.h"
@@ -12,6 +15,24 @@
 namespace orthodyn {
 
 class Model;
+namespace internal {
+class ConstraintHessian;
+class Gmres;
+}  // namespace internal
+
+/// NewtonHessian::kWhenSlow brings the Hessians in when one iteration without them reduces the
+/// change of x by less than this.
+inline constexpr double kSlowNewtonContraction = 0.05;
+
+/// When Newton's matrix includes the constraint forces' derivative in x (GeneralizedAlpha).
+enum class NewtonHessian {
+  /// From the iteration of a step at which the iteration without it is measured to contract by
+  /// less than kSlowNewtonContraction (a fast spin, a large step, a stiff compliant row): where
+  /// the simpler iteration is fast, the Hessians cost more than the iterations they save.
+  kWhenSlow,
+  kAlways,
+  kNever,
+};
 
 /// Newton on the step's equations stops at round-off, row by row as in RattleOptions: a joint
 /// row's floor is ε (|G_i| |x| + c) and an orthonormality row's ε (2 + β' max |ẍ|), where
@@ -30,6 +51,15 @@ struct GeneralizedAlphaOptions {
   /// floors (above).
   double newton_tolerance = 4.0;
   int max_newton_iterations = 20;
+  /// When Newton's matrix includes the constraint forces' derivative in x, the joints' Hessian
+  /// contractions Σ μₖ ∇²Φₖ and the orthonormality term (below): Newton then converges
+  /// quadratically however large the reactions. Without it the iteration contracts linearly, at
+  /// about β' |∇²Φ λ| / m, and saves the Hessians' evaluation where that rate is small anyway.
+  NewtonHessian newton_hessian = NewtonHessian::kWhenSlow;
+  /// Called after every Newton iterate is evaluated, with its number (1, 2, ...), max |Φ| over the
+  /// constraint rows and the change of x that led to it (β' max |ẍ^k − ẍ^{k−1}|): for convergence
+  /// studies. Unset by default.
+  std::function<void(int iteration, double residual, double change)> newton_observer;
   /// After the step, project ẋ_{n+1} onto G(x_{n+1}) ẋ = 0 in the metric of M (the index-3 step
   /// satisfies the velocity constraints only to O(h²)).
   bool project_velocities = true;
@@ -57,14 +87,20 @@ struct GeneralizedAlphaOptions {
 /// the exact ẍ_0, a chain of 1 g bodies stretched at rest with h d/m = 1e4 gains energy ×600).
 ///
 /// Each Newton iteration factors the KKT matrix at the iterate x^k and solves
-///   M u − G(x^k)ᵀ λ = f(x^k, ẋ^k) + extra,   G(x^k) u = G(x^k) ẍ^k − Φ(x^k) / β'
-/// for the next iterate u = ẍ^{k+1}: the dynamics hold exactly, with the reactions along
-/// G(x^k)ᵀ, and the constraint rows are Newton's on Φ. It is Newton without the contraction
-/// of the constraint Hessians with λ and without the explicit forces' Jacobians, so it converges
-/// linearly, at a rate of about β' |∇²Φ λ| / m + β' |∂f/∂x| / m + γ' |∂f/∂ẋ| / m: h² times the
-/// reactions' curvature over the mass, small at robot steps. Dividing Φ by β' is the scaling of
-/// Bottasso, Dopico & Trainelli (2008): the iteration matrix is the well-conditioned KKT matrix
-/// of forward dynamics at any h.
+///   (M − β' H) u − G(x^k)ᵀ λ = f(x^k, ẋ^k) + extra − β' H ẍ^k,
+///   G(x^k) u = G(x^k) ẍ^k − Φ(x^k) / β'
+/// for the next iterate u = ẍ^{k+1}, where H = ∂(G(x)ᵀλ + G_orth(x)ᵀλ_orth)/∂x at x^k is the
+/// constraint forces' derivative at fixed multipliers: the joints' Hessian contractions
+/// Σ λₖ ∇²Φₖ and, per body, δR ↦ δR Λ (its orthonormality force is R Λ). The constraint rows are
+/// Newton's on Φ. Dividing Φ by β' is the scaling of Bottasso, Dopico & Trainelli (2008): the
+/// matrix with H = 0 is the well-conditioned KKT matrix of forward dynamics at any h, which is
+/// factored as usual; the term β' H, small against M at any step a body's motion is resolved at,
+/// is brought in by GMRES on (I − β' S₀ H) with S₀ that factor's solve (one solve and one
+/// product with H per Krylov vector), stopped when what it leaves is below the round-off of x.
+/// Without it (NewtonHessian), H is left out and the iteration converges linearly, at about
+/// β' |∇²Φ λ| / m: h² times the reactions' curvature over the mass. Left out either way, and
+/// the reason the convergence is only nearly quadratic where they matter: the explicit forces'
+/// Jacobians (∂f/∂x, ∂f/∂ẋ) and, in a compliant damper's row, the change of ġ = G(x) ẋ with x.
 ///
 /// Force elements on the compliant path (joint and point spring-dampers, URDF damping) are rows
 /// g(x) of the same system with the force λ = −k g − d ġ at t_{n+1}; linearized in ẍ_{n+1},
@@ -153,6 +189,20 @@ class ORTHODYN_EXPORT GeneralizedAlpha final : public Integrator {
   double change_ = 0.0;                 // β' max |ẍ^k − ẍ^{k−1}|
   Eigen::Index change_coordinate_ = 0;
   double change_floor_ = 0.0, orth_floor_ = 0.0;
+
+  // Newton's constraint-Hessian term (newton_hessian)
+  /// Replaces xddot_next_ (= u₀, solved with H = 0 from ẍ^k = xddot_) and ws_.mu by the solution
+  /// with β' H; `floor` is the round-off of x below which a correction is not worth making.
+  void AddHessianTerm(double beta_h, double floor);
+  std::unique_ptr<internal::ConstraintHessian> hessian_;
+  std::unique_ptr<internal::Gmres> gmres_;
+  std::vector<Mat3> Lambda_;
+  Eigen::VectorXd step_change_;      // u − ẍ^k
+  Eigen::VectorXd hessian_product_;  // β' H times a vector
+  Eigen::VectorXd response_;         // β' S₀ H (u₀ − ẍ^k), GMRES's right-hand side
+  Eigen::VectorXd correction_;       // GMRES's solution w, u = u₀ + w
+  Eigen::VectorXd newton_rhs_, mu_scratch_;
+  Eigen::VectorXd zero_orth_, zero_joint_;
 };
 
 }  // namespace orthodyn
