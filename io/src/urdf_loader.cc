@@ -17,6 +17,7 @@
 #include "orthodyn/io/urdf_error.h"
 #include "urdf_conversion.h"
 #include "urdf_document.h"
+#include "urdf_pose.h"
 #include "urdf_tree.h"
 
 namespace orthodyn {
@@ -68,6 +69,14 @@ UrdfInfo AddUrdfString(const std::string& xml, const JointRegistry& registry,
   const internal::UnlinkOnExit unlink{urdf.get()};
   info.robot_name = urdf->getName();
   internal::UrdfTree tree = internal::BuildUrdfTree(*urdf, doc, options, &info);
+  // The world group's link frames are the world's; a posed fixed base moves all of them.
+  for (internal::TreeLink& link : tree.links) {
+    if (link.group < 0) continue;
+    if (tree.groups[static_cast<size_t>(link.group)].kind != internal::TreeGroup::Kind::kWorld) {
+      continue;
+    }
+    link.X_GL = internal::Compose(options.root_pose, link.X_GL);
+  }
   internal::AddUrdfTree(&tree, doc, registry, options.damping, &info, builder);
   return info;
 }

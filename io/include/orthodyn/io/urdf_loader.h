@@ -34,6 +34,10 @@ struct UrdfOptions {
   /// light the link; kExplicit evaluates it as a force (exact in forward dynamics, cheaper for
   /// RATTLE when h·d/m is small, unstable when it is not).
   ForcePath damping = ForcePath::kCompliant;
+  /// The world pose of the root link's frame when it is welded to the world (a fixed base): the
+  /// links welded to it and the joints on them are placed by it (a scene's <include xyz rpy>). A
+  /// free root's pose is its state's instead.
+  Mat34 root_pose = Mat34::Identity();
 };
 
 /// A URDF link kept as a named frame F rigidly attached to a body B (or to the world, kWorld):
