@@ -14,6 +14,8 @@ add_library(orthodyn-cli-objects STATIC
   number_list.cc
   progress_bar.cc
   robot_setup.cc
+  scene_csv.cc
+  scene_simulate.cc
   simulate_batch.cc
   trajectory_csv.cc)
 target_include_directories(orthodyn-cli-objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

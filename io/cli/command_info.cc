@@ -11,6 +11,7 @@
 #include "orthodyn/core/model.h"
 #include "orthodyn/io/urdf_loader.h"
 #include "orthodyn/joints/registry.h"
+#include "robot_setup.h"
 
 namespace orthodyn::cli {
 namespace {
@@ -77,6 +78,7 @@ int RunInfo(const InfoArguments& args) {
   const JointRegistry registry = JointRegistry::WithBuiltins();
   UrdfOptions options;
   options.floating_base = args.floating_base;
+  RefuseSceneFile(args.file);
   const UrdfModel robot = LoadUrdfFile(args.file, registry, options);
   const Model& model = robot.model;
 

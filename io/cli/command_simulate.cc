@@ -15,7 +15,9 @@
 #include "exit_status.h"
 #include "number_list.h"
 #include "orthodyn/core/error.h"
+#include "orthodyn/io/scene.h"
 #include "progress_bar.h"
+#include "scene_simulate.h"
 #include "simulate_batch.h"
 #include "trajectory_csv.h"
 
@@ -139,17 +141,22 @@ CLI::App* AddSimulateCommand(CLI::App* app, SimulateArguments* args) {
       "simulate",
       "simulate the robot without efforts (gravity, joint dampers) and print a summary");
   AddRobotArguments(command, &args->robot, /*base_state=*/true);
-  command->add_option("--duration", args->duration, "simulated time in seconds (default 1)");
-  command->add_option("--dt", args->dt, "step size in seconds (default 1e-3)");
-  command->add_option("--integrator", args->integrator,
-                      "integrator; available: " + JoinNames(kIntegrators) + " (default rattle)");
-  command->add_option("--rtol", args->rtol,
-                      "relative tolerance of error control (step doubling); 0, the default, "
-                      "takes steps of --dt");
-  command->add_option("--atol", args->atol, "absolute tolerance of error control (default 1e-8)");
-  command->add_option("--h-min", args->h_min,
-                      "smallest step before a failing run ends with an error (default: --dt "
-                      "halved 6 times; with --rtol, round-off of t)");
+  args->duration_option =
+      command->add_option("--duration", args->duration, "simulated time in seconds (default 1)");
+  args->dt_option = command->add_option("--dt", args->dt, "step size in seconds (default 1e-3)");
+  args->integrator_option = command->add_option(
+      "--integrator", args->integrator,
+      "integrator; available: " + JoinNames(kIntegrators) + " (default rattle)");
+  args->rtol_option =
+      command->add_option("--rtol", args->rtol,
+                          "relative tolerance of error control (step doubling); 0, the default, "
+                          "takes steps of --dt");
+  args->atol_option = command->add_option("--atol", args->atol,
+                                          "absolute tolerance of error control (default 1e-8)");
+  args->h_min_option =
+      command->add_option("--h-min", args->h_min,
+                          "smallest step before a failing run ends with an error (default: --dt "
+                          "halved 6 times; with --rtol, round-off of t)");
   args->q0_option =
       command->add_option("--q0", args->q0,
                           "initial joint positions in URDF order (movable joints, mimic followers "
@@ -173,6 +180,8 @@ CLI::App* AddSimulateCommand(CLI::App* app, SimulateArguments* args) {
 }
 
 int RunSimulate(const SimulateArguments& args) {
+  // a scene is told from a URDF by its root element, not by its extension
+  if (IsSceneFile(args.robot.file)) return RunSceneSimulate(args);
   // everything that can be wrong with the input is found before --out is opened
   CheckIntegrator(args);
   const StepPlan plan = PlanSteps(args.duration, args.dt);

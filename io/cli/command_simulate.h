@@ -28,6 +28,13 @@ struct SimulateArguments {
   std::string batch, threads;
   CLI::Option* batch_option = nullptr;
   CLI::Option* threads_option = nullptr;
+  /// Whether each setting was given: a scene's own values hold unless its flag is.
+  CLI::Option* duration_option = nullptr;
+  CLI::Option* dt_option = nullptr;
+  CLI::Option* integrator_option = nullptr;
+  CLI::Option* rtol_option = nullptr;
+  CLI::Option* atol_option = nullptr;
+  CLI::Option* h_min_option = nullptr;
 };
 
 /// How a run of `duration` is cut into steps of `dt`: `steps` steps, all of length dt except the

@@ -6,6 +6,7 @@
 #include "exit_status.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/model.h"
+#include "orthodyn/io/scene.h"
 
 namespace orthodyn::cli {
 
@@ -18,7 +19,11 @@ const char* const kBaseTwistHelp =
     "of the base frame's origin, both in world axes; default: at rest. Needs --floating-base";
 
 void AddRobotArguments(CLI::App* command, RobotArguments* args, bool base_state) {
-  command->add_option("FILE", args->file, "the robot's URDF file")->required();
+  command
+      ->add_option("FILE", args->file,
+                   "the robot's URDF file (simulate also takes a scene file: an XML file "
+                   "whose root element is <scene>)")
+      ->required();
   command->add_flag("--floating-base", args->floating_base,
                     "make the root link a free body instead of welding it to the world");
   if (base_state) {
@@ -50,7 +55,17 @@ BaseState ParseBaseState(const RobotArguments& args) {
   return base;
 }
 
+void RefuseSceneFile(const std::string& file) {
+  if (IsSceneFile(file)) {
+    throw BadInput(fmt::format(
+        "{}: a scene file (root element <scene>): only `orthodyn simulate` takes one; give this "
+        "command a URDF",
+        file));
+  }
+}
+
 Robot LoadRobot(const RobotArguments& args, RobotOptions options) {
+  RefuseSceneFile(args.file);
   options.urdf.floating_base = args.floating_base;
   options.rattle.track_energy = true;  // the simulate summary reports the energy balance
   Robot robot = Robot::FromUrdfFile(args.file, options);

@@ -8,6 +8,7 @@ orthodyn_add_test(cli_test SOURCES
   command_simulate_test.cc
   exit_status_test.cc
   number_list_test.cc
+  scene_simulate_test.cc
   simulate_batch_test.cc)
 target_link_libraries(cli_test PRIVATE orthodyn-cli-objects)
 add_dependencies(cli_test orthodyn-cli)
