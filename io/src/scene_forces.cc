@@ -1,5 +1,5 @@
-// <gravity> and the force elements: joint spring-dampers, point-to-point spring-dampers and
-// constant joint efforts.
+// <gravity> and the force elements: joint spring-dampers, point-to-point spring-dampers, and joint
+// efforts, constant or tabulated over time.
 
 #include <fmt/format.h>
 
@@ -7,12 +7,14 @@
 #include <exception>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "orthodyn/core/joint.h"
 #include "orthodyn/core/joint_force_elements.h"
 #include "orthodyn/io/scene_error.h"
 #include "scene_build.h"
+#include "tabulated_joint_effort.h"
 
 namespace orthodyn::internal {
 namespace {
@@ -111,12 +113,42 @@ void AddForceElements(SceneBuild* build) {
             ReadForcePath(doc, *e, "path")));
       } else if (tag == "effort") {
         doc.CheckAttributes(*e, {"name", "joint", "value"});
-        doc.CheckChildren(*e, {});
+        doc.CheckChildren(*e, {"sample"});
         const std::string name = NewForceName(build, *e);
         const JointIndex j = build->Joint(*e, "joint");
         const Joint& joint = build->builder.joint(j);
-        build->builder.AddForceElement(std::make_unique<JointEffort>(
-            name, j, Sized(doc, *e, "value", joint.num_velocities(), joint.name(), false)));
+        const int nv = joint.num_velocities();
+        const std::vector<const SceneElement*> samples = Children(*e, "sample");
+        if (e->Attribute("value") != nullptr) {
+          if (!samples.empty()) {
+            doc.Fail(*e, "both a constant 'value' and <sample> elements: give one or the other");
+          }
+          build->builder.AddForceElement(std::make_unique<JointEffort>(
+              name, j, Sized(doc, *e, "value", nv, joint.name(), false)));
+          continue;
+        }
+        if (samples.empty()) {
+          doc.Fail(*e,
+                   "missing required attribute 'value' (a constant effort) or <sample t=... "
+                   "value=.../> elements (an effort tabulated over time)");
+        }
+        std::vector<double> times;
+        Eigen::MatrixXd values(nv, static_cast<Eigen::Index>(samples.size()));
+        for (const SceneElement* sample : samples) {
+          doc.CheckAttributes(*sample, {"t", "value"});
+          doc.CheckChildren(*sample, {});
+          const double t = doc.Number(*sample, "t");
+          if (!times.empty() && !(t > times.back())) {
+            doc.Fail(*sample, fmt::format("attribute 't' = {}: sample times must increase (the "
+                                          "previous one is {})",
+                                          t, times.back()));
+          }
+          values.col(static_cast<Eigen::Index>(times.size())) =
+              Sized(doc, *sample, "value", nv, joint.name(), false);
+          times.push_back(t);
+        }
+        build->builder.AddForceElement(
+            std::make_unique<TabulatedJointEffort>(name, j, std::move(times), std::move(values)));
       }
     } catch (const SceneError&) {
       throw;

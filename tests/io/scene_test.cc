@@ -40,6 +40,8 @@ Scene Load(const std::string& xml, const std::filesystem::path& base = {}) {
   return LoadSceneString(xml, registry, "test.xml", base);
 }
 
+void ExpectError(const std::string& xml, const std::string& start, const std::string& part = "");
+
 Mat34 Compose(const Mat34& X_AB, const Mat34& X_BC) {
   Mat34 X_AC;
   X_AC.leftCols<3>() = X_AB.leftCols<3>() * X_BC.leftCols<3>();
@@ -251,6 +253,36 @@ TEST(Scene, JointSpringAndEffortAddUp) {
   EXPECT_NEAR(f(10), 0.0, 16 * kEpsilon * 50.0);
 }
 
+// An effort tabulated over time: linear between samples, held outside them. At t = 0.2, between
+// (0, 1) and (0.5, 3): 1 + 2 · 0.4 = 1.8, to a few ε.
+TEST(Scene, TabulatedEffortInterpolatesLinearly) {
+  const Scene scene = Load(R"(<scene>
+  <gravity xyz='0 0 0'/>
+  <body name='slider' mass='1'><inertia ixx='1' iyy='1' izz='1'/></body>
+  <joint name='rail' type='prismatic' parent='world' child='slider' axis='1 0 0'/>
+  <effort name='push' joint='rail'>
+    <sample t='0' value='1'/>
+    <sample t='0.5' value='3'/>
+    <sample t='1' value='-2'/>
+  </effort>
+</scene>)");
+  State s = scene.state;
+  for (const auto& [t, expected] :
+       {std::pair{-1.0, 1.0}, std::pair{0.2, 1.8}, std::pair{0.75, 0.5}, std::pair{4.0, -2.0}}) {
+    s.t = t;
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(kBodyCoords);
+    CalcGeneralizedForces(scene.model, s, f);
+    EXPECT_NEAR(f(9), expected, 4 * kEpsilon * 3.0) << "t = " << t;
+  }
+  ExpectError(R"(<scene>
+<body name='b' mass='1'/>
+<joint name='j' type='prismatic' parent='world' child='b'/>
+<effort name='e' joint='j'><sample t='1' value='0'/>
+<sample t='0.5' value='1'/></effort>
+</scene>)",
+              "test.xml:5: <sample>: attribute 't' = 0.5: sample times must increase");
+}
+
 TEST(Scene, FreeBodyStartsAtItsPoseAndVelocity) {
   const Scene scene = Load(R"(<scene>
   <body name='b' mass='1' xyz='1 2 3' rpy='0.1 0.2 0.3' omega='0 0 2' v='0 1 0'>
@@ -264,17 +296,21 @@ TEST(Scene, FreeBodyStartsAtItsPoseAndVelocity) {
   EXPECT_EQ(scene.state.Xdot(BodyIndex(0)).col(3), Vec3(0, 1, 0));
 }
 
-TEST(Scene, FileIncludesAndPluginsAreRelativeToTheScene) {
+TEST(Scene, IncludesAreRelativeToTheSceneFile) {
   ORTHODYN_REQUIRE_SHARED_ROBOTS();
   const std::filesystem::path dir =
       std::filesystem::path(::testing::TempDir()) / "orthodyn_scene_test";
   std::filesystem::create_directories(dir);
   const std::filesystem::path file = dir / "scene.not_xml";
-  std::ofstream(file) << "<scene>\n<include urdf='" +
-                             (testing::kRobots / "double_pendulum.urdf").string() + "'/>\n</scene>";
+  // relative to the scene file's directory, not to the working directory
+  const std::filesystem::path urdf =
+      std::filesystem::relative(testing::kRobots / "double_pendulum.urdf", dir);
+  ASSERT_TRUE(urdf.is_relative());
+  std::ofstream(file) << "<scene>\n<include urdf='" + urdf.string() + "'/>\n</scene>";
   JointRegistry registry = JointRegistry::WithBuiltins();
   const Scene scene = LoadSceneFile(file, registry);
   EXPECT_EQ(scene.source, file.string());
+  EXPECT_GT(scene.model.num_bodies(), 0);
   EXPECT_TRUE(IsSceneFile(file));
   EXPECT_FALSE(IsSceneFile(testing::kRobots / "double_pendulum.urdf"));
   EXPECT_FALSE(IsSceneFile(dir / "missing.xml"));
@@ -282,7 +318,7 @@ TEST(Scene, FileIncludesAndPluginsAreRelativeToTheScene) {
 
 // ---- errors: each names the file, the line and the element
 
-void ExpectError(const std::string& xml, const std::string& start, const std::string& part = "") {
+void ExpectError(const std::string& xml, const std::string& start, const std::string& part) {
   try {
     Load(xml);
     ADD_FAILURE() << "no exception for\n" << xml;

@@ -24,6 +24,7 @@ orthodyn_add_test_plugin(orthodyn_test_plugin_unprefixed ORTHODYN_TEST_PLUGIN_UN
 orthodyn_add_test(plugins_test SOURCES
   registry_test.cc
   plugin_loader_test.cc
+  scene_plugin_test.cc
   screw_joint_test.cc)
 target_include_directories(plugins_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(plugins_test PRIVATE orthodyn::testing ${CMAKE_DL_LIBS})
