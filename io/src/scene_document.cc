@@ -110,8 +110,7 @@ void SceneDocument::CheckChildren(const SceneElement& e,
                                   std::initializer_list<const char*> allowed) const {
   for (const SceneElement* c = e.FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
     if (!Contains(allowed, c->Name())) {
-      throw SceneError(fmt::format("{}: unknown element <{}> in <{}> (allowed: {})", Line(*c),
-                                   c->Name(), e.Name(), Allowed(allowed)));
+      Fail(*c, fmt::format("unknown element in <{}> (allowed: {})", e.Name(), Allowed(allowed)));
     }
   }
 }

@@ -331,7 +331,9 @@ void ExpectError(const std::string& xml, const std::string& start, const std::st
 const char* const kBody = "<body name='b' mass='1'/>\n";
 
 TEST(SceneErrors, UnknownElementAndAttribute) {
-  ExpectError("<scene>\n<bogus/>\n</scene>", "test.xml:2: unknown element <bogus> in <scene>");
+  ExpectError("<scene>\n<bogus/>\n</scene>", "test.xml:2: <bogus>: unknown element in <scene>");
+  ExpectError("<scene>\n<body name='b' mass='1'>\n<mass value='1'/>\n</body>\n</scene>",
+              "test.xml:3: <mass>: unknown element in <body> (allowed: 'inertia')");
   ExpectError("<scene>\n<body name='b' mass='1' color='red'/>\n</scene>",
               "test.xml:2: body 'b': unknown attribute 'color'");
   ExpectError(
