@@ -24,8 +24,8 @@ std::vector<std::string> SceneColumns(const Scene& scene);
 class SceneCsv {
  public:
   /// Creates (or truncates) `path` and writes the header.
-  /// @throws BadInput naming the file if it cannot be opened; SceneError-like BadInput if an
-  ///   output joint is not a tree joint.
+  /// @throws BadInput naming the file if it cannot be opened, or naming the scene if an output
+  ///   joint is not a tree joint (it has no coordinates).
   SceneCsv(const std::string& path, const Scene& scene);
   ~SceneCsv();
   SceneCsv(const SceneCsv&) = delete;

@@ -13,12 +13,9 @@
 namespace orthodyn::internal {
 namespace {
 
-const SceneElement* Single(const SceneDocument& doc, const char* tag) {
-  const std::vector<const SceneElement*> all = Children(doc.root(), tag);
-  if (all.size() > 1) {
-    doc.Fail(*all[1], fmt::format("<{}> appears twice (first at {})", tag, doc.Line(*all[0])));
-  }
-  return all.empty() ? nullptr : all[0];
+// The element of that tag, or null (CheckRoot in scene_loader.cc refuses a second one).
+const SceneElement* Find(const SceneDocument& doc, const char* tag) {
+  return doc.root().FirstChildElement(tag);
 }
 
 void ReadIntegrator(const SceneDocument& doc, const SceneElement& e, SceneIntegrator* out) {
@@ -79,9 +76,8 @@ void ReadOutput(const SceneDocument& doc, const SceneElement& e, const Model& mo
 }  // namespace
 
 void ReadSettings(const SceneDocument& doc, Scene* scene) {
-  if (const SceneElement* e = Single(doc, "integrator"))
-    ReadIntegrator(doc, *e, &scene->integrator);
-  if (const SceneElement* e = Single(doc, "duration")) {
+  if (const SceneElement* e = Find(doc, "integrator")) ReadIntegrator(doc, *e, &scene->integrator);
+  if (const SceneElement* e = Find(doc, "duration")) {
     doc.CheckAttributes(*e, {"value"});
     doc.CheckChildren(*e, {});
     scene->duration = doc.Number(*e, "value");
@@ -89,7 +85,7 @@ void ReadSettings(const SceneDocument& doc, Scene* scene) {
       doc.Fail(*e, fmt::format("attribute 'value' = {}: must be > 0", scene->duration));
     }
   }
-  if (const SceneElement* e = Single(doc, "output")) {
+  if (const SceneElement* e = Find(doc, "output")) {
     ReadOutput(doc, *e, scene->model, &scene->output);
   }
 }

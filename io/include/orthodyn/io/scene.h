@@ -2,9 +2,10 @@
 
 /// @file
 /// The scene file: what URDF cannot say (free bodies and particles, joints of every registered
-/// type and loop closures, springs, dampers and efforts, gravity, the initial state, the
-/// integrator and its settings, the duration and the outputs), with URDF robots included by
-/// reference. The format is documented in io/cli/README.md ("Scene files").
+/// type and loop closures, springs, dampers and efforts (constant or tabulated over time),
+/// gravity, the initial state, the integrator and its settings, the duration and the outputs),
+/// with URDF robots included by reference. The format is documented in io/cli/README.md ("Scene
+/// files").
 ///
 /// Why XML, read with tinyxml2: URDF users read XML already, and a scene sits next to the URDFs
 /// it includes; tinyxml2 is packaged in Debian (libtinyxml2-dev) and keeps each element's line
@@ -60,12 +61,13 @@ struct SceneOutput {
 /// A loaded scene: the built model and everything the file says about running it.
 ///
 /// Initial state. Every body starts where its <body> (or its <state><body>) puts it, at the
-/// identity otherwise; a URDF's free bodies (a floating base) start at the <include> pose. When
-/// every body is placed by a tree joint or is free (JointSpace with free bodies allowed), the tree
-/// joints then place their child bodies from the joint coordinates of <state><joint> (zero where
-/// not given), relative to the free bodies, so that every tree joint holds to round-off; a pose
-/// given for a body that a tree joint places is an error. Loop-closing joints are not solved for:
-/// the coordinates must close the loops (the engine's first step corrects round-off, not a gap).
+/// identity otherwise; a URDF's free bodies (a floating base) start at the <include> pose. Then
+/// the tree joints (JointSpace, free bodies allowed) place their child bodies from the joint
+/// coordinates of <state><joint> (zero where not given), relative to their parents, so that every
+/// tree joint holds to round-off; a pose given for a body that a tree joint places is an error.
+/// (Only when the tree joints form a cycle that does not reach the world are there no joint
+/// coordinates; then every body starts at its pose.) Loop-closing joints are not solved for: the
+/// coordinates must close the loops (the engine's first step corrects round-off, not a gap).
 struct ORTHODYN_EXPORT Scene {
   explicit Scene(Model built);
 
@@ -78,7 +80,8 @@ struct ORTHODYN_EXPORT Scene {
   SceneOutput output;
   /// One per <include>, in document order.
   std::vector<UrdfInfo> urdfs;
-  /// The included URDFs' warnings and the model's, prefixed with their file and line.
+  /// The included URDFs' warnings, the scene's bodies' (body.h) and the model's, each prefixed
+  /// with its file and line.
   std::vector<std::string> warnings;
 };
 
