@@ -125,6 +125,15 @@ Body::Body(std::string name, double mass, const Vec3& com, const Mat3& inertia_G
   if (tangent_definite_) tangent_definite_ = Eigen::LLT<Mat6>(M6_).info() == Eigen::Success;
 }
 
+void Body::LetTurnFreely() {
+  ORTHODYN_DEMAND(particle_);
+  // Rows meet the particle only at its centre, so this block never enters the Schur complement
+  // or a force; the mass keeps M₆ scaled like its translational block.
+  M6_.topLeftCorner<3, 3>() = mass_ * Mat3::Identity();
+  tangent_definite_ = true;
+  turns_freely_ = true;
+}
+
 void Body::Validate(const Mat3& J) {
   ValidateMassProperties(name_, mass_, com_, J);
   const PrincipalMoments moments = ComputePrincipalMoments(J);
@@ -137,7 +146,8 @@ void Body::Validate(const Mat3& J) {
         name_, moments.ToString(), moments.zero_tolerance));
   }
   tangent_definite_ = !moments.has_zero();
-  if (!tangent_definite_) {
+  particle_ = J.isZero(0.0) && com_.isZero(0.0);
+  if (!tangent_definite_ && !particle_) {
     warnings_.push_back(
         fmt::format("body '{}': zero principal moment ({}): N is singular, and the body has no "
                     "inertia about one axis",

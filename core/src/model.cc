@@ -6,9 +6,46 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "bound_joint_input.h"
 #include "orthodyn/core/error.h"
+#include "orthodyn/core/math.h"
+#include "orthodyn/core/state.h"
 
 namespace orthodyn {
+namespace {
+
+// True when some joint or compliant row depends on how particle b is turned: at a generic
+// configuration (every body turned and placed apart, so that no row degenerates as a distance
+// between coincident points does), a rotation of b changes the row.
+bool AnyRowTurns(const Model& model, BodyIndex b) {
+  State generic(model);
+  for (int i = 0; i < model.num_bodies(); ++i) {
+    const double s = 0.1 * i;
+    generic.X(BodyIndex(i)).leftCols<3>() = ExpSkew(Vec3(0.3 + s, -0.7 + 0.5 * s, 1.1 - 0.3 * s));
+    generic.X(BodyIndex(i)).col(3) = Vec3(0.1 + 2.0 * s, -0.3 + s, 0.5 - 0.7 * s);
+  }
+  const int groups = model.num_joints() + model.num_compliant_groups();
+  for (int g = 0; g < groups; ++g) {
+    const Joint& rows = model.row_group(g);
+    for (int k = 0; k < rows.num_bodies(); ++k) {
+      if (rows.bodies()[static_cast<size_t>(k)] != b) continue;
+      const internal::BoundInput bound(rows, generic);
+      Eigen::MatrixXd G(rows.num_rows(), kBodyCoords * rows.num_bodies());
+      rows.CalcJacobian(bound.in, G);
+      const double scale = 1.0 + G.cwiseAbs().maxCoeff();
+      const Mat3 R = generic.R(b);
+      for (int axis = 0; axis < 3; ++axis) {
+        const Mat3 turn = R * Skew(Vec3::Unit(axis));  // Ṙ = R j(e) for a turn about body axis e
+        const Eigen::VectorXd change = G.middleCols<9>(kBodyCoords * k) *
+                                       Eigen::Map<const Eigen::Matrix<double, 9, 1>>(turn.data());
+        if (change.cwiseAbs().maxCoeff() > 1e-12 * scale) return true;
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace
 
 Model::Model() = default;
 Model::Model(Model&&) noexcept = default;
@@ -144,6 +181,10 @@ Model ModelBuilder::Build() && {
     model.compliant_.push_back(std::move(rows));
   }
   model.num_compliant_rows_ = offset - model.num_joint_rows_;
+  for (int b = 0; b < model.num_bodies(); ++b) {
+    Body& body = model.bodies_[static_cast<size_t>(b)];
+    if (body.is_particle() && !AnyRowTurns(model, BodyIndex(b))) body.LetTurnFreely();
+  }
   Model built = std::move(*model_);
   model_.reset(new Model());
   return built;

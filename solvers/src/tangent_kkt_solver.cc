@@ -72,6 +72,7 @@ Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
     }
   }
   M6.bottomRightCorner<3, 3>() = body.mass() * (R.transpose() * R);
+  if (body.turns_freely()) M6.topLeftCorner<3, 3>() = body.tangent_inertia().topLeftCorner<3, 3>();
   return M6;
 }
 

@@ -85,11 +85,23 @@ class ORTHODYN_EXPORT Body {
   const Vec3& principal_moments() const { return principal_moments_; }
   /// True when the tangent inertia is positive definite (no zero principal moment).
   bool has_definite_tangent_inertia() const { return tangent_definite_; }
+  /// A point mass: no rotational inertia (J_G = 0 exactly) and the centre of mass at the frame
+  /// origin, so that turning the body moves no mass.
+  bool is_particle() const { return particle_; }
+  /// A particle whose rotation no joint row or compliant row depends on (set when the model is
+  /// built): its rotation is then a gauge, undetermined by the dynamics, and the solvers fix it by
+  /// a stand-in rotational inertia m·(1 m)² I in tangent_inertia(). No force turns it (every row
+  /// meets it at its centre), so it stays at rest, and the translation is the point mass's
+  /// exactly; N, and with it the energy, has no rotational part.
+  bool turns_freely() const { return turns_freely_; }
   /// Non-fatal findings (triangle inequality violated, zero principal moment), one sentence each.
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
+  friend class ModelBuilder;
   void Validate(const Mat3& inertia_G);
+  /// Makes a particle turns_freely().
+  void LetTurnFreely();
 
   std::string name_;
   double mass_;
@@ -99,6 +111,8 @@ class ORTHODYN_EXPORT Body {
   Mat6 M6_;
   Vec3 principal_moments_;
   bool tangent_definite_ = false;
+  bool particle_ = false;
+  bool turns_freely_ = false;
   std::vector<std::string> warnings_;
 };
 
