@@ -29,6 +29,10 @@ constexpr double kStagnationFloors = 64.0;
 // about h² times the reactions' curvature over the mass), and GMRES then needs a few vectors; a
 // step where it is not gets the best correction this many vectors give, and Newton goes on.
 constexpr int kMaxKrylovVectors = 20;
+// The most a step may exceed the one its history was formed at and still start from it. Error
+// control takes half steps and grows the next pair by at most 4 (integrator.cc): a ratio of at
+// most 8, which never starts afresh.
+constexpr double kMaxHistoryStretch = 16.0;
 
 using internal::MaxAbs;
 using internal::OrthonormalityVelocityResidual;
@@ -148,6 +152,10 @@ void GeneralizedAlpha::StartStep(const State& state, double h, const Eigen::Vect
   internal::SolverScratch& ws = ws_.scratch();
   const bool from_end = end_.Matches(state);
   const HistoryPoint* from = from_end ? &end_ : start_.Matches(state) ? &start_ : nullptr;
+  // A step far shorter than this one (a sliver landing on an output time) solved Φ / β' with β'
+  // tiny: its ẍ carries the positions' round-off divided by its h², and rescaling its a_n by
+  // h / a_h multiplies that again. Such a history is worth less than a fresh start.
+  if (from != nullptr && from->a_h > 0.0 && h > kMaxHistoryStretch * from->a_h) from = nullptr;
   step_.x = state.x;
   step_.xdot = state.xdot;
   step_.t = state.t;

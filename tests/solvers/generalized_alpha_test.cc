@@ -267,6 +267,32 @@ TEST(GeneralizedAlpha, NewtonWithTheConstraintHessiansConvergesQuadratically) {
   EXPECT_LT(fixed, 1.3);
 }
 
+// A sliver of a step (landing on an output time) solves Φ / β' with β' ~ 1e-28: its ẍ carries the
+// positions' round-off over h², and a history rescaled from it by h / a_h sent the next full step
+// off (Newton diverged at every halving). The next step starts afresh instead, a local O(h³)
+// change that stays well below the method's own O(h²) global error.
+TEST(GeneralizedAlpha, AStepAfterASliverOfAStepStartsAfresh) {
+  const Model model = SpatialPendulum(3);
+  const State start = SwingingPendulum(model);
+  const double h = 1e-3;
+  auto run = [&](double sliver) {
+    GeneralizedAlpha integrator(model);
+    State s = start;
+    for (int n = 0; n < 10; ++n) integrator.Step(&s, h);
+    if (sliver > 0.0) integrator.Step(&s, sliver);
+    for (int n = 0; n < 100; ++n) integrator.Step(&s, h);
+    return s;
+  };
+  const State plain = run(0.0);
+  Rattle rattle(model);
+  const EndPoint reference = RunTo(&rattle, start, plain.t, h / 64);
+  const double own_error = (plain.x - reference.x).cwiseAbs().maxCoeff();
+  for (double sliver : {1e-10, 1e-14}) {
+    const State after = run(sliver);
+    EXPECT_LE((after.x - plain.x).cwiseAbs().maxCoeff(), 0.1 * own_error) << "sliver " << sliver;
+  }
+}
+
 // The stored a_n approximates ẍ(t_n + (α_m − α_f) h), so a step of another size must rescale its
 // offset from ẍ_n (generalized_alpha.h); without that every change of h costs an O(h) error in a
 // and the method falls to first order (measured: order 0.95 at ρ∞ = 0.2, where α_m − α_f = −0.5).
