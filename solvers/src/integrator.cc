@@ -151,7 +151,10 @@ void Integrator::Advance(State* state, double t_end, double h, const Eigen::Vect
   }
   if (!(options_.rtol > 0.0)) {
     while (t_end - state->t > TimeRoundoff(state->t)) {
-      Step(state, std::min(h, t_end - state->t), extra_force);
+      // t_end a whole number of steps away arrives with t's round-off: a last step within a
+      // millionth of h is taken whole rather than leaving a sliver behind.
+      const double remaining = t_end - state->t;
+      Step(state, remaining <= h * (1.0 + 1e-6) ? remaining : h, extra_force);
     }
     return;
   }

@@ -74,10 +74,12 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
   start_reference_.setZero(model.num_joint_positions());
   const Eigen::Index n_orth = kOrthonormalityRows * model.num_bodies();
   const Eigen::Index n_joint = structure.num_rows;
-  for (Eigen::VectorXd* v : {&correction_orth_, &last_correction_orth_, &total_orth_}) {
+  for (Eigen::VectorXd* v :
+       {&correction_orth_, &last_correction_orth_, &older_correction_orth_, &total_orth_}) {
     v->setZero(n_orth);
   }
-  for (Eigen::VectorXd* v : {&correction_joint_, &last_correction_joint_, &total_joint_}) {
+  for (Eigen::VectorXd* v :
+       {&correction_joint_, &last_correction_joint_, &older_correction_joint_, &total_joint_}) {
     v->setZero(n_joint);
   }
 }
@@ -203,7 +205,10 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
         -((1.0 + compliant_c1_(i)) * g_start_(i) + compliant_e_(i) + 0.5 * h * h * bias_c_(i)) / h;
   }
   if (moved || predictor_h_ != h) history_ = 0;
-  if (history_ >= 2) {
+  if (history_ >= 3) {
+    total_orth_ = 3.0 * correction_orth_ - 3.0 * last_correction_orth_ + older_correction_orth_;
+    total_joint_ = 3.0 * correction_joint_ - 3.0 * last_correction_joint_ + older_correction_joint_;
+  } else if (history_ >= 2) {
     total_orth_ = 2.0 * correction_orth_ - last_correction_orth_;
     total_joint_ = 2.0 * correction_joint_ - last_correction_joint_;
   } else if (history_ == 1) {
@@ -366,11 +371,13 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     return false;
   }
 
+  older_correction_orth_.swap(last_correction_orth_);
+  older_correction_joint_.swap(last_correction_joint_);
   last_correction_orth_.swap(correction_orth_);
   last_correction_joint_.swap(correction_joint_);
   correction_orth_.swap(total_orth_);
   correction_joint_.swap(total_joint_);
-  history_ = std::min(history_ + 1, 2);
+  history_ = std::min(history_ + 1, 3);
   predictor_h_ = h;
   stats_.numeric_factorizations = ws.kkt.num_factorizations() - factorizations_before_run_;
   ws.kkt.MultiplyJointJacobian(state->xdot, ws.phi_joint);

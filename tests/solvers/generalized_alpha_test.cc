@@ -293,6 +293,22 @@ TEST(GeneralizedAlpha, AStepAfterASliverOfAStepStartsAfresh) {
   }
 }
 
+// t = 125 · 0.04 arrives with round-off above t's own (4e-14 short of 5): fixed-step Advance()
+// takes that last step whole instead of leaving a sliver of one, so 5 s take 125 steps and the
+// run goes on at full steps (generalized-α diverged after such a sliver before it started afresh).
+TEST(Integrators, FixedStepAdvanceLeavesNoSliverOfAStep) {
+  const Model model = SpatialPendulum(2);
+  for (const std::string& name : IntegratorNames()) {
+    State s = SwingingPendulum(model);
+    const std::unique_ptr<Integrator> integrator = MakeIntegrator(name, model);
+    integrator->Advance(&s, 5.0, 0.04);
+    EXPECT_EQ(integrator->stats().steps, 125) << name;
+    EXPECT_EQ(s.t, 5.0) << name;
+    integrator->Advance(&s, 10.0, 0.04);
+    EXPECT_EQ(integrator->stats().steps, 250) << name;
+  }
+}
+
 // The stored a_n approximates ẍ(t_n + (α_m − α_f) h), so a step of another size must rescale its
 // offset from ẍ_n (generalized_alpha.h); without that every change of h costs an O(h) error in a
 // and the method falls to first order (measured: order 0.95 at ρ∞ = 0.2, where α_m − α_f = −0.5).
