@@ -12,7 +12,9 @@ orthodyn_add_room(core SOURCES
   src/joint_force_elements.cc
   src/math.cc
   src/model.cc
+  src/simple_pendulum.cc
   src/state.cc
+  src/symmetric_body.cc
   src/torque_free_body.cc)
 target_include_directories(orthodyn_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 target_link_libraries(orthodyn_core PUBLIC Eigen3::Eigen fmt::fmt)
