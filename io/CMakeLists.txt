@@ -10,6 +10,8 @@ orthodyn_add_room(io DEPENDS solvers SOURCES
   src/scene_forces.cc
   src/scene_include.cc
   src/scene_loader.cc
+  src/scene_measure_error.cc
+  src/scene_reference.cc
   src/scene_settings.cc
   src/scene_state.cc
   src/tabulated_joint_effort.cc

@@ -76,6 +76,11 @@ void SetGravity(SceneBuild* build);
 void SetInitialState(const SceneBuild& build, Scene* scene);
 /// <integrator>, <duration>, <output>, checked against the built model.
 void ReadSettings(const SceneDocument& doc, Scene* scene);
+/// The attributes of an <integrator> (or a reference's <self>) into *out, over its defaults.
+void ReadIntegrator(const SceneDocument& doc, const SceneElement& e, SceneIntegrator* out);
+/// <reference> (scene_reference.h), checked against the built model and its initial state: after
+/// ReadSettings (it needs the duration).
+void ReadReference(const SceneDocument& doc, Scene* scene);
 
 /// ForcePath from `attribute` ("compliant", the default, or "explicit").
 ForcePath ReadForcePath(const SceneDocument& doc, const SceneElement& e, const char* attribute);

@@ -44,10 +44,10 @@ std::string ReadSceneText(const std::filesystem::path& path) {
 void CheckRoot(const internal::SceneDocument& doc) {
   const internal::SceneElement& root = doc.root();
   doc.CheckAttributes(root, {"name"});
-  doc.CheckChildren(root,
-                    {"plugin", "include", "gravity", "body", "joint", "joint_spring_damper",
-                     "point_spring_damper", "effort", "state", "integrator", "duration", "output"});
-  for (const char* tag : {"gravity", "state", "integrator", "duration", "output"}) {
+  doc.CheckChildren(root, {"plugin", "include", "gravity", "body", "joint", "joint_spring_damper",
+                           "point_spring_damper", "effort", "state", "integrator", "duration",
+                           "output", "reference"});
+  for (const char* tag : {"gravity", "state", "integrator", "duration", "output", "reference"}) {
     const std::vector<const internal::SceneElement*> all = internal::Children(root, tag);
     if (all.size() > 1) {
       doc.Fail(*all[1], fmt::format("<{}> appears twice (first at {})", tag, doc.Line(*all[0])));
@@ -82,6 +82,7 @@ Scene LoadSceneString(const std::string& xml, JointRegistry& registry, std::stri
   scene->source = doc.source();
   internal::SetInitialState(build, &*scene);
   internal::ReadSettings(doc, &*scene);
+  internal::ReadReference(doc, &*scene);
   scene->urdfs = std::move(build.urdfs);
   scene->warnings = std::move(build.warnings);
   for (const std::string& w : scene->model.warnings()) {

@@ -18,6 +18,8 @@ const SceneElement* Find(const SceneDocument& doc, const char* tag) {
   return doc.root().FirstChildElement(tag);
 }
 
+}  // namespace
+
 void ReadIntegrator(const SceneDocument& doc, const SceneElement& e, SceneIntegrator* out) {
   doc.CheckAttributes(e, {"name", "h", "rtol", "atol", "h_min", "rho_infinity"});
   doc.CheckChildren(e, {});
@@ -47,6 +49,8 @@ void ReadIntegrator(const SceneDocument& doc, const SceneElement& e, SceneIntegr
     doc.Fail(e, fmt::format("attribute 'rho_infinity' = {}: must be in [0, 1]", out->rho_infinity));
   }
 }
+
+namespace {
 
 void ReadOutput(const SceneDocument& doc, const SceneElement& e, const Model& model,
                 SceneOutput* out) {

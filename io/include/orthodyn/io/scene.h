@@ -31,21 +31,13 @@
 #include "orthodyn/core/types.h"
 #include "orthodyn/export.h"
 #include "orthodyn/io/scene_error.h"
+#include "orthodyn/io/scene_reference.h"
 #include "orthodyn/io/urdf_loader.h"
 #include "orthodyn/solvers/integrator.h"
 
 namespace orthodyn {
 
 class JointRegistry;
-
-/// <integrator name h rtol atol h_min rho_infinity>: which method, its step and its error
-/// control. The defaults are the command line's (`orthodyn simulate`).
-struct SceneIntegrator {
-  std::string name = "rattle";  ///< IntegratorNames(): rattle, generalized-alpha, dopri5
-  double h = 1e-3;              ///< the step, or with options.rtol > 0 the first trial step
-  IntegratorOptions options;    ///< rtol, atol, h_min
-  double rho_infinity = 0.9;    ///< generalized-α's ρ∞ (GeneralizedAlphaOptions)
-};
 
 /// <output bodies joints multipliers>: what a run writes besides time.
 struct SceneOutput {
@@ -78,6 +70,9 @@ struct ORTHODYN_EXPORT Scene {
   SceneIntegrator integrator;
   double duration = 1.0;  ///< <duration value>, seconds
   SceneOutput output;
+  /// <reference>: what a run is compared with and how its error is measured (scene_reference.h);
+  /// kind kNone without one.
+  SceneReference reference;
   /// One per <include>, in document order.
   std::vector<UrdfInfo> urdfs;
   /// The included URDFs' warnings, the scene's bodies' (body.h) and the model's, each prefixed
