@@ -26,7 +26,8 @@ orthodyn_add_test(core_test SOURCES
   core/model_test.cc
   core/joint_spec_test.cc
   core/joint_space_test.cc
-  core/jacobi_elliptic_test.cc)
+  core/jacobi_elliptic_test.cc
+  core/simple_pendulum_test.cc)
 orthodyn_add_test(solvers_test SOURCES
   solvers/tangent_kkt_solver_test.cc
   solvers/forward_dynamics_test.cc
@@ -67,3 +68,9 @@ target_compile_definitions(allocation_test PRIVATE
 # Its replacement operator new allocates with malloc, so free is the matching release; GCC (at -O1,
 # the sanitize preset) inlines the replacement delete into callers of new and cannot see that.
 target_compile_options(allocation_test PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
+
+# The benchmark scenes of examples/scenes with their references (issue 11): each loads, starts on
+# its constraints, and meets the accuracy its reference promises at a setting cheap enough for CI.
+orthodyn_add_test(benchmark_scenes_test SOURCES integration/benchmark_scenes_test.cc)
+target_compile_definitions(benchmark_scenes_test PRIVATE
+  ORTHODYN_EXAMPLE_SCENES="${PROJECT_SOURCE_DIR}/examples/scenes")

@@ -1,0 +1,266 @@
+// The benchmark scenes of examples/scenes (issue 11, shared/references/README.md) with their
+// <reference>: each loads and starts on its constraints; the acceptance points cheap enough for
+// CI (the heavy top, Andrews' angles with three integrators, A01 at t = 2000 with dopri5); the
+// orders on the smooth exact scenes; the closed forms against tight integrations; and
+// MeasureError on fake runs with a known error. Every run prints its error and CPU time.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "orthodyn/core/joint_space.h"
+#include "orthodyn/core/math.h"
+#include "orthodyn/core/simple_pendulum.h"
+#include "orthodyn/core/symmetric_body.h"
+#include "orthodyn/core/torque_free_body.h"
+#include "orthodyn/io/scene.h"
+#include "orthodyn/io/scene_reference.h"
+#include "orthodyn/joints/registry.h"
+#include "testing/constraint_residuals.h"
+
+namespace orthodyn {
+namespace {
+
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+constexpr double kPi = 3.14159265358979323846;
+
+const char* const kBenchmarks[] = {"symmetric-top.xml",  "torque-free-body.xml", "iftomm-a01.xml",
+                                   "andrews.xml",        "heavy-top.xml",        "chain-10.xml",
+                                   "cart-pole-light.xml"};
+
+Scene LoadExample(const std::string& name) {
+  JointRegistry registry = JointRegistry::WithBuiltins();
+  return LoadSceneFile(std::filesystem::path(ORTHODYN_EXAMPLE_SCENES) / name, registry);
+}
+
+double ProcessCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+SceneIntegrator Setting(const std::string& name, double h, double rtol = 0.0, double atol = 1e-8) {
+  SceneIntegrator s;
+  s.name = name;
+  s.h = h;
+  s.options.rtol = rtol;
+  s.options.atol = atol;
+  return s;
+}
+
+// Runs the scene with `setting` and returns MeasureError, printing it with the CPU time.
+double ErrorOf(const Scene& scene, const SceneIntegrator& setting) {
+  std::vector<State> self;
+  if (scene.reference.kind == SceneReferenceKind::kSelf) {
+    self = RunToReferenceTimes(scene, scene.reference.self);
+  }
+  const double start = ProcessCpuSeconds();
+  const std::vector<State> states = RunToReferenceTimes(scene, setting);
+  const double cpu = ProcessCpuSeconds() - start;
+  const double error = MeasureError(scene, states, self.empty() ? nullptr : &self);
+  std::printf("%s, %s, h %g, rtol %g: error %.3e, cpu %.3f s\n", scene.name.c_str(),
+              setting.name.c_str(), setting.h, setting.options.rtol, error, cpu);
+  return error;
+}
+
+TEST(BenchmarkScenes, EveryExampleLoadsOnItsConstraintsWithAReference) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(ORTHODYN_EXAMPLE_SCENES)) {
+    if (entry.path().extension() != ".xml") continue;
+    ++count;
+    const Scene scene = LoadExample(entry.path().filename().string());
+    testing::ConstraintResidualsAt r;
+    if (scene.model.num_joint_rows() > 0) {
+      r = testing::ConstraintResiduals(scene.model, scene.state);
+    } else {  // a free body: only RᵀR = I and RᵀṘ skew (ConstraintResiduals needs joint rows)
+      for (int b = 0; b < scene.model.num_bodies(); ++b) {
+        const Mat3 R = scene.state.R(BodyIndex(b));
+        const Mat3 W = R.transpose() * scene.state.Xdot(BodyIndex(b)).leftCols<3>();
+        r.position = std::max(r.position, OrthonormalityError(R));
+        r.velocity = std::max(r.velocity, (W + W.transpose()).cwiseAbs().maxCoeff());
+      }
+    }
+    // The joints place every tree child to round-off, and the loops close to the round-off of the
+    // typed coordinates (Andrews' 30 digits): a few ε of each coordinate's scale.
+    const double x_scale = std::max(1.0, scene.state.x.cwiseAbs().maxCoeff());
+    const double xdot_scale = std::max(1.0, scene.state.xdot.cwiseAbs().maxCoeff());
+    EXPECT_LE(r.position, 16 * kEpsilon * x_scale) << entry.path();
+    EXPECT_LE(r.velocity, 16 * kEpsilon * xdot_scale) << entry.path();
+    std::printf("%s: |Phi| = %.2g, |G xdot| = %.2g\n", entry.path().filename().c_str(), r.position,
+                r.velocity);
+  }
+  EXPECT_GE(count, static_cast<int>(std::size(kBenchmarks)));
+  for (const char* name : kBenchmarks) {
+    const Scene scene = LoadExample(name);
+    EXPECT_NE(scene.reference.kind, SceneReferenceKind::kNone) << name;
+    EXPECT_FALSE(scene.reference.source.empty()) << name;
+    EXPECT_FALSE(scene.reference.measure.empty()) << name;
+    EXPECT_FALSE(scene.reference.times.empty()) << name;
+    if (scene.reference.kind == SceneReferenceKind::kSelf) {
+      EXPECT_NE(scene.reference.source.find("Self-reference"), std::string::npos)
+          << name << ": a self reference must say so";
+    }
+  }
+}
+
+// Issue 11's acceptance: the heavy top within 1e-8 of Brüls, Cardona and Arnold's ω_y(0.01).
+TEST(BenchmarkScenes, HeavyTopMeetsThePublishedAngularVelocity) {
+  const Scene scene = LoadExample("heavy-top.xml");
+  EXPECT_LE(ErrorOf(scene, Setting("rattle", 1e-5)), 1e-8);
+  EXPECT_LE(ErrorOf(scene, Setting("dopri5", 1e-5, 1e-12, 1e-14)), 1e-8);
+}
+
+// Issue 11's acceptance: the seven angles at t = 0.03 within 1e-6 relative with two integrators,
+// within 1e-9 with dopri5.
+TEST(BenchmarkScenes, AndrewsMeetsThePublishedAngles) {
+  const Scene scene = LoadExample("andrews.xml");
+  EXPECT_LE(ErrorOf(scene, Setting("rattle", 1e-6)), 1e-6);
+  EXPECT_LE(ErrorOf(scene, Setting("generalized-alpha", 6.25e-7)), 1e-6);
+  EXPECT_LE(ErrorOf(scene, Setting("dopri5", 1e-5, 1e-12, 1e-14)), 1e-9);
+}
+
+// Issue 11's acceptance: A01's bob within 1e-3 of the exact point at t = 2000 s (845 periods).
+TEST(BenchmarkScenes, IftommA01MeetsTheExactPointAtTwoThousandSeconds) {
+  const Scene scene = LoadExample("iftomm-a01.xml");
+  EXPECT_LE(ErrorOf(scene, Setting("dopri5", 1e-3, 1e-10, 1e-12)), 1e-3);
+}
+
+// log2 of successive error ratios for h, h/2, h/4, ...
+void ExpectOrder(const Scene& scene, const std::string& integrator, double h0, int count,
+                 double order, double tolerance) {
+  std::vector<double> errors;
+  for (int i = 0; i < count; ++i)
+    errors.push_back(ErrorOf(scene, Setting(integrator, h0 / (1 << i))));
+  for (size_t i = 1; i < errors.size(); ++i) {
+    EXPECT_NEAR(std::log2(errors[i - 1] / errors[i]), order, tolerance)
+        << scene.name << ", " << integrator << ": between h = " << h0 / (1 << (i - 1))
+        << " and half";
+  }
+}
+
+// Errors against the exact references fall at each method's order over two decades of error
+// (RATTLE and generalized-α 2 ± 0.15; dopri5 ≥ 4.5, here at fixed steps above its round-off
+// floor, about 1e-12).
+TEST(BenchmarkScenes, SymmetricTopErrorsFallAtTheMethodsOrder) {
+  const Scene scene = LoadExample("symmetric-top.xml");
+  ExpectOrder(scene, "rattle", 0.04, 5, 2.0, 0.15);
+  ExpectOrder(scene, "generalized-alpha", 0.04, 5, 2.0, 0.15);
+  ExpectOrder(scene, "dopri5", 0.04, 4, 5.0, 0.5);
+}
+
+TEST(BenchmarkScenes, TorqueFreeBodyErrorsFallAtTheMethodsOrder) {
+  const Scene scene = LoadExample("torque-free-body.xml");
+  ExpectOrder(scene, "rattle", 0.04, 5, 2.0, 0.15);
+  ExpectOrder(scene, "generalized-alpha", 0.04, 5, 2.0, 0.15);
+  ExpectOrder(scene, "dopri5", 0.08, 3, 5.0, 0.5);
+}
+
+// The closed forms against tight integrations of their scenes: dopri5 at rtol 1e-12 is accurate
+// to about 1e-11 over these runs (its self-convergence), so the closed forms, signs included,
+// must agree to that.
+TEST(BenchmarkScenes, ClosedFormsAgreeWithTightIntegrations) {
+  EXPECT_LE(ErrorOf(LoadExample("symmetric-top.xml"), Setting("dopri5", 1e-3, 1e-12, 1e-14)),
+            1e-10);
+  EXPECT_LE(ErrorOf(LoadExample("torque-free-body.xml"), Setting("dopri5", 1e-3, 1e-12, 1e-14)),
+            1e-10);
+  // A01 over its first 4 periods (the long run above checks 1e-3 at 2000 s).
+  Scene pendulum = LoadExample("iftomm-a01.xml");
+  pendulum.reference.times = {0.3, 1.1, 2.5, 9.5};
+  EXPECT_LE(ErrorOf(pendulum, Setting("dopri5", 1e-3, 1e-12, 1e-14)), 1e-9);
+}
+
+// The self references run and converge: a looser dopri5 run is close to them, at the distance its
+// tolerance promises (rtol 1e-8 over 1 s: 1e-6 leaves a factor 10 on the 1e-7 measured).
+TEST(BenchmarkScenes, SelfReferencesAreConvergedRuns) {
+  for (const char* name : {"chain-10.xml", "cart-pole-light.xml"}) {
+    const Scene scene = LoadExample(name);
+    EXPECT_EQ(scene.reference.kind, SceneReferenceKind::kSelf);
+    EXPECT_LE(ErrorOf(scene, Setting("dopri5", 1e-4, 1e-8, 1e-10)), 1e-6) << name;
+  }
+}
+
+// MeasureError on fake runs whose error is known.
+TEST(MeasureError, GivesTheErrorOfAFakeRun) {
+  {  // published, absolute: the heavy top's ω_y off by 1e-3
+    const Scene scene = LoadExample("heavy-top.xml");
+    State s = scene.state;
+    s.t = 0.01;
+    s.SetBody(BodyIndex(0), Mat3::Identity(), Vec3::Zero(),
+              Vec3(0.3, 149.8473939540758 + 1e-3, 0.0), Vec3::Zero());
+    EXPECT_NEAR(MeasureError(scene, {s}), 1e-3, 150 * kEpsilon);
+  }
+  {  // published, relative: Andrews' Θ off by 3e-6 relative, the others by less
+    const Scene scene = LoadExample("andrews.xml");
+    const JointSpace space(scene.model);
+    Eigen::VectorXd q(7);
+    q << 15.81077119629904 * (1 + 1e-7), -15.75637105984298 * (1 - 3e-6), 0.04082224013073101,
+        -0.5347301163226948 * (1 + 2e-6), 0.5244099658805304, 0.5347301163226948, 1.048080741042263;
+    // JointSpace order is the model's tree-joint order: beta, Theta, gamma, delta, Phi, epsilon,
+    // Omega; the values above are in the test set's order.
+    Eigen::VectorXd q_model(7);
+    q_model << q(0), q(1), q(2), q(4), q(3), q(6), q(5);
+    State s = scene.state;
+    s.t = 0.03;
+    // SetState also sets the reference positions, so β and Θ read back 2.5 turns out.
+    space.SetState(q_model, Eigen::VectorXd::Zero(7), &s);
+    EXPECT_NEAR(MeasureError(scene, {s}), 3e-6, 1e-13);
+  }
+  {  // exact, simple pendulum: the bob 1e-3 off the exact point along z
+    const Scene scene = LoadExample("iftomm-a01.xml");
+    const SimplePendulum exact(1.0, 9.81, -kPi / 2);
+    const double phi = exact.Angle(2000.0);
+    State s = scene.state;
+    s.t = 2000.0;
+    s.SetBody(BodyIndex(0), Mat3::Identity(), Vec3(std::sin(phi), -std::cos(phi), 1e-3),
+              Vec3::Zero(), Vec3::Zero());
+    EXPECT_NEAR(MeasureError(scene, {s}), 1e-3, 1e-12);
+  }
+  {  // exact, symmetric top: R off the closed form by a rotation of 1e-4 about x
+    const Scene scene = LoadExample("symmetric-top.xml");
+    const Mat3 exact =
+        SymmetricBodyRotation(2.0, 3.5, Vec3(0.3, -1.1, 2.0), Mat3::Identity(), 10.0);
+    const double theta = 1e-4;
+    State s = scene.state;
+    s.t = 10.0;
+    s.SetBody(BodyIndex(0), exact * ExpSkew(Vec3(theta, 0, 0)), Vec3::Zero(), Vec3::Zero(),
+              Vec3::Zero());
+    // ‖R (E − I)‖_F = ‖E − I‖_F = 2 √2 sin(θ/2) for a rotation E by θ.
+    EXPECT_NEAR(MeasureError(scene, {s}), 2 * std::sqrt(2.0) * std::sin(theta / 2), 1e-15);
+  }
+  {  // exact, torque-free body: m off by 1e-4 |m0| along x at each time, by 2e-4 at t = 15
+    const Scene scene = LoadExample("torque-free-body.xml");
+    const Vec3 I(1, 2, 3), omega0(0.02, 1, 0.02);
+    const TorqueFreeBody exact(I, omega0);
+    const double m0 = I.cwiseProduct(omega0).norm();
+    std::vector<State> states;
+    for (const double t : scene.reference.times) {
+      const Vec3 m = exact.BodyAngularMomentum(t) + Vec3((t == 15.0 ? 2e-4 : 1e-4) * m0, 0, 0);
+      State s = scene.state;
+      s.t = t;
+      s.SetBody(BodyIndex(0), Mat3::Identity(), Vec3::Zero(), m.cwiseQuotient(I), Vec3::Zero(),
+                VelocityFrame::kBodyAxes);
+      states.push_back(s);
+    }
+    EXPECT_NEAR(MeasureError(scene, states), 2e-4, 1e-14);
+  }
+  {  // self: one coordinate off by 2e-4 at the second time
+    const Scene scene = LoadExample("chain-10.xml");
+    std::vector<State> reference(2, scene.state);
+    reference[0].t = 0.5;
+    reference[1].t = 1.0;
+    std::vector<State> run = reference;
+    run[1].x(12 * 7 + 9) += 2e-4;
+    EXPECT_NEAR(MeasureError(scene, run, &reference), 2e-4, kEpsilon);  // the sum's round-off
+    EXPECT_THROW(MeasureError(scene, run), std::invalid_argument);      // no self reference given
+    EXPECT_THROW(MeasureError(scene, {run[0]}, &reference), std::invalid_argument);  // 1 of 2
+    run[0].t = 0.4;
+    EXPECT_THROW(MeasureError(scene, run, &reference), std::invalid_argument);  // wrong time
+  }
+}
+
+}  // namespace
+}  // namespace orthodyn
