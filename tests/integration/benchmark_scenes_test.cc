@@ -32,9 +32,9 @@ namespace {
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 constexpr double kPi = 3.14159265358979323846;
 
-const char* const kBenchmarks[] = {"symmetric-top.xml",  "torque-free-body.xml", "iftomm-a01.xml",
-                                   "andrews.xml",        "heavy-top.xml",        "chain-10.xml",
-                                   "cart-pole-light.xml"};
+const char* const kBenchmarks[] = {"symmetric-top.xml",   "torque-free-body.xml", "iftomm-a01.xml",
+                                   "andrews.xml",         "heavy-top.xml",        "chain-10.xml",
+                                   "cart-pole-light.xml", "iftomm-a02-n40.xml"};
 
 Scene LoadExample(const std::string& name) {
   JointRegistry registry = JointRegistry::WithBuiltins();
@@ -127,6 +127,17 @@ TEST(BenchmarkScenes, AndrewsMeetsThePublishedAngles) {
 TEST(BenchmarkScenes, IftommA01MeetsTheExactPointAtTwoThousandSeconds) {
   const Scene scene = LoadExample("iftomm-a01.xml");
   EXPECT_LE(ErrorOf(scene, Setting("dopri5", 1e-3, 1e-10, 1e-12)), 1e-3);
+}
+
+// Issue 11's acceptance: A02 (N = 40) within 1e-3 of the published B0 at t = 1, 5, 10, 20. The
+// model has no redundant rows: 81 revolutes (5 rows) and 40 point_on_line closures (2) leave one
+// degree of freedom of 81 · 6 coordinates. Its horizontal passages are singular (the mobility
+// jumps to N + 1): dopri5 at rtol 1e-8 steps over them, where at rtol 1e-9 a stage lands close
+// enough to one that the factorization fails (a solver matter, reported).
+TEST(BenchmarkScenes, IftommA02MeetsThePublishedPoints) {
+  const Scene scene = LoadExample("iftomm-a02-n40.xml");
+  EXPECT_EQ(scene.model.num_joint_rows(), 81 * 6 - 1);
+  EXPECT_LE(ErrorOf(scene, Setting("dopri5", 1e-3, 1e-8, 1e-9)), 1e-3);
 }
 
 // log2 of successive error ratios for h, h/2, h/4, ...
