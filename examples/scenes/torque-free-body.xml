@@ -1,7 +1,8 @@
 <?xml version="1.0"?>
 <!-- A free asymmetric body, inertia diag(1, 2, 3), spinning near its intermediate axis: omega0 =
-     (0.02, 1, 0.02) rad/s, close to the separatrix, so it flips over every ~15 s (the tennis-racket
-     effect), 20 s. Free: no joint, no gravity. -->
+     (0.02, 1, 0.02) rad/s, close to the separatrix, so it flips over (the tennis-racket effect: the
+     body momentum m_y goes from +2 to -2 near t = 9.5 s; the period of m is 34.3 s), 20 s. Free:
+     no joint, no gravity. -->
 <scene name="torque-free-body">
   <gravity xyz="0 0 0"/>
   <body name="racket" mass="1" omega="0.02 1 0.02">

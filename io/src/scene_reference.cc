@@ -10,12 +10,14 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "orthodyn/core/body.h"
 #include "orthodyn/core/joint.h"
 #include "orthodyn/core/joint_space.h"
+#include "orthodyn/core/torque_free_body.h"
 #include "orthodyn/io/scene.h"
 #include "scene_build.h"
 
@@ -82,6 +84,11 @@ void ReadExact(const SceneDocument& doc, const SceneElement& e, const Scene& sce
         doc.Fail(e, fmt::format("body '{}': the torque-free body needs ixx < iyy < izz, got {}, "
                                 "{}, {}",
                                 body.name(), J(0), J(1), J(2)));
+      }
+      try {  // ω₀ on the separatrix has no periodic closed form
+        TorqueFreeBody(J, scene.state.AngularVelocityBody(ref->body));
+      } catch (const std::invalid_argument& ex) {
+        doc.Fail(e, fmt::format("body '{}': {}", body.name(), ex.what()));
       }
     }
     return;
