@@ -115,12 +115,17 @@ TEST(BenchmarkScenes, HeavyTopMeetsThePublishedAngularVelocity) {
 }
 
 // Issue 11's acceptance: the seven angles at t = 0.03 within 1e-6 relative with two integrators,
-// within 1e-9 with dopri5.
-TEST(BenchmarkScenes, AndrewsMeetsThePublishedAngles) {
-  const Scene scene = LoadExample("andrews.xml");
-  EXPECT_LE(ErrorOf(scene, Setting("rattle", 1e-6)), 1e-6);
-  EXPECT_LE(ErrorOf(scene, Setting("generalized-alpha", 6.25e-7)), 1e-6);
-  EXPECT_LE(ErrorOf(scene, Setting("dopri5", 1e-5, 1e-12, 1e-14)), 1e-9);
+// within 1e-9 with dopri5 (one test each, to keep each within CI's time per test).
+TEST(BenchmarkScenes, AndrewsMeetsThePublishedAnglesWithRattle) {
+  EXPECT_LE(ErrorOf(LoadExample("andrews.xml"), Setting("rattle", 1e-6)), 1e-6);
+}
+
+TEST(BenchmarkScenes, AndrewsMeetsThePublishedAnglesWithGeneralizedAlpha) {
+  EXPECT_LE(ErrorOf(LoadExample("andrews.xml"), Setting("generalized-alpha", 6.25e-7)), 1e-6);
+}
+
+TEST(BenchmarkScenes, AndrewsMeetsThePublishedAnglesWithDopri5) {
+  EXPECT_LE(ErrorOf(LoadExample("andrews.xml"), Setting("dopri5", 1e-5, 1e-12, 1e-14)), 1e-9);
 }
 
 // Issue 11's acceptance: A01's bob within 1e-3 of the exact point at t = 2000 s (845 periods).
