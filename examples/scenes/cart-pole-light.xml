@@ -14,7 +14,10 @@
   </body>
   <joint name="rail" type="prismatic" parent="world" child="cart" axis="1 0 0"/>
   <joint name="hinge" type="revolute" parent="cart" child="pole" axis="0 1 0"/>
-  <integrator name="rattle" h="1e-4"/>
+  <!-- Fixed steps struggle where the pole passes the vertical (t = 0.4515): RATTLE at h = 1e-4
+       stops there (Newton does not converge), at h = 1e-5 it gets through 4e-2 off the
+       self-reference; with error control it is 9e-5 off in 0.02 s of CPU. -->
+  <integrator name="rattle" h="1e-4" rtol="1e-6" atol="1e-8"/>
   <duration value="1"/>
   <output joints="rail hinge"/>
   <reference kind="self" times="0.5 1"
