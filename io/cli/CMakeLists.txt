@@ -8,11 +8,17 @@ add_library(orthodyn-cli-objects STATIC
   base_state.cc
   command_dynamics.cc
   command_info.cc
+  command_report.cc
   command_simulate.cc
   cpu_time.cc
   exit_status.cc
   number_list.cc
   progress_bar.cc
+  report_csv.cc
+  report_ladder.cc
+  report_markdown.cc
+  report_plot.cc
+  report_run.cc
   robot_setup.cc
   scene_csv.cc
   scene_simulate.cc

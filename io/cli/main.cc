@@ -1,9 +1,11 @@
-// The `orthodyn` command: info, simulate and dynamics on a URDF robot (io/cli/README.md).
+// The `orthodyn` command: info, simulate and dynamics on a URDF robot; report on scenes
+// (io/cli/README.md).
 
 #include <CLI/CLI.hpp>
 
 #include "command_dynamics.h"
 #include "command_info.h"
+#include "command_report.h"
 #include "command_simulate.h"
 #include "exit_status.h"
 
@@ -32,10 +34,12 @@ int main(int argc, char** argv) {
   InfoArguments info;
   SimulateArguments simulate;
   DynamicsArguments dynamics;
+  ReportArguments report;
   CLI::App* info_command = AddInfoCommand(&app, &info);
   CLI::App* simulate_command = AddSimulateCommand(&app, &simulate);
   CLI::App* dynamics_command = AddDynamicsCommand(&app, &dynamics);
-  info_command->footer(kExitStatusHelp);
+  CLI::App* report_command = AddReportCommand(&app, &report);
+  for (CLI::App* command : {info_command, report_command}) command->footer(kExitStatusHelp);
   for (CLI::App* command : {simulate_command, dynamics_command}) {
     command->footer(std::string(kBaseFormatHelp) + "\n" + kExitStatusHelp);
   }
@@ -52,5 +56,6 @@ int main(int argc, char** argv) {
   if (simulate_command->parsed()) {
     return RunReportingErrors([&] { return RunSimulate(simulate); });
   }
+  if (report_command->parsed()) return RunReportingErrors([&] { return RunReport(report); });
   return RunReportingErrors([&] { return RunDynamics(dynamics); });
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 
 namespace orthodyn::cli {
 namespace {
@@ -16,6 +17,9 @@ constexpr auto kRedrawInterval = std::chrono::milliseconds(100);
 ProgressBar::ProgressBar(double total) : ProgressBar(total, isatty(STDERR_FILENO) == 1) {}
 
 ProgressBar::ProgressBar(double total, bool enabled) : total_(total), enabled_(enabled) {}
+
+ProgressBar::ProgressBar(double total, bool enabled, std::string counter)
+    : total_(total), enabled_(enabled), counter_(std::move(counter)) {}
 
 ProgressBar::~ProgressBar() { Clear(); }
 
@@ -38,8 +42,13 @@ void ProgressBar::Draw(double done) {
   std::string bar(static_cast<size_t>(kWidth), ' ');
   std::fill_n(bar.begin(), filled, '=');
   if (filled < kWidth) bar[static_cast<size_t>(filled)] = '>';
-  std::fprintf(stderr, "\r[%s] %3d%%  t = %.4g / %.4g s", bar.c_str(),
-               static_cast<int>(fraction * 100.0), done, total_);
+  if (counter_.empty()) {
+    std::fprintf(stderr, "\r[%s] %3d%%  t = %.4g / %.4g s", bar.c_str(),
+                 static_cast<int>(fraction * 100.0), done, total_);
+  } else {
+    std::fprintf(stderr, "\r[%s] %3d%%  %s %.4g / %.4g", bar.c_str(),
+                 static_cast<int>(fraction * 100.0), counter_.c_str(), done, total_);
+  }
   std::fflush(stderr);
   drawn_ = true;
 }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 namespace orthodyn::cli {
 
@@ -13,6 +14,8 @@ class ProgressBar {
   explicit ProgressBar(double total);
   /// The same, drawing only when `enabled` (tests; the default asks isatty(stderr)).
   ProgressBar(double total, bool enabled);
+  /// Counting `counter` (e.g. "rungs") instead of simulated time: "...  42%  rungs 3 / 7".
+  ProgressBar(double total, bool enabled, std::string counter);
   ~ProgressBar();
   ProgressBar(const ProgressBar&) = delete;
   ProgressBar& operator=(const ProgressBar&) = delete;
@@ -28,6 +31,7 @@ class ProgressBar {
 
   double total_;
   bool enabled_;
+  std::string counter_;  ///< empty: simulated time, "t = ... s"
   bool drawn_ = false;
   int last_permille_ = -1;
   std::chrono::steady_clock::time_point last_draw_;

@@ -15,7 +15,9 @@
 #include "orthodyn/core/torque_free_body.h"
 #include "orthodyn/io/scene.h"
 #include "orthodyn/io/scene_reference.h"
+#include "orthodyn/solvers/dopri5.h"
 #include "orthodyn/solvers/generalized_alpha.h"
+#include "orthodyn/solvers/rattle.h"
 
 namespace orthodyn {
 namespace {
@@ -129,21 +131,34 @@ double PublishedError(const Scene& scene, const std::vector<State>& states) {
 
 }  // namespace
 
-std::unique_ptr<Integrator> MakeSceneIntegrator(const Model& model,
-                                                const SceneIntegrator& settings) {
+std::unique_ptr<Integrator> MakeSceneIntegrator(const Model& model, const SceneIntegrator& settings,
+                                                bool track_energy) {
+  std::unique_ptr<Integrator> integrator;
   if (settings.name == "generalized-alpha") {
     GeneralizedAlphaOptions options;
     options.rho_infinity = settings.rho_infinity;
-    std::unique_ptr<Integrator> integrator = std::make_unique<GeneralizedAlpha>(model, options);
-    integrator->set_options(settings.options);
-    return integrator;
+    options.track_energy = track_energy;
+    integrator = std::make_unique<GeneralizedAlpha>(model, options);
+  } else if (settings.name == "rattle") {
+    RattleOptions options;
+    options.track_energy = track_energy;
+    integrator = std::make_unique<Rattle>(model, options);
+  } else if (settings.name == "dopri5") {
+    Dopri5Options options;
+    options.track_energy = track_energy;
+    integrator = std::make_unique<Dopri5>(model, options);
+  } else {
+    return MakeIntegrator(settings.name, model, settings.options);  // throws, naming the known
   }
-  return MakeIntegrator(settings.name, model, settings.options);
+  integrator->set_options(settings.options);
+  return integrator;
 }
 
-std::vector<State> RunToReferenceTimes(const Scene& scene, const SceneIntegrator& settings) {
+std::vector<State> RunToReferenceTimes(const Scene& scene, const SceneIntegrator& settings,
+                                       IntegratorStats* stats) {
   CheckHasReference(scene, "RunToReferenceTimes");
-  const std::unique_ptr<Integrator> integrator = MakeSceneIntegrator(scene.model, settings);
+  const std::unique_ptr<Integrator> integrator =
+      MakeSceneIntegrator(scene.model, settings, /*track_energy=*/stats != nullptr);
   State s = scene.state;
   std::vector<State> out;
   for (const double t : scene.reference.times) {
@@ -161,6 +176,7 @@ std::vector<State> RunToReferenceTimes(const Scene& scene, const SceneIntegrator
     }
     out.push_back(s);
   }
+  if (stats != nullptr) *stats = integrator->stats();
   return out;
 }
 

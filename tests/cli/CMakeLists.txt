@@ -5,6 +5,7 @@ orthodyn_add_test(cli_test SOURCES
   bad_input_test.cc
   command_dynamics_test.cc
   command_info_test.cc
+  command_report_test.cc
   command_simulate_test.cc
   exit_status_test.cc
   number_list_test.cc

@@ -120,18 +120,24 @@ struct SceneReference {
   SceneIntegrator self;
 };
 
-/// The integrator `settings` names for the scene's model, with its options (and ρ∞).
+/// The integrator `settings` names for the scene's model, with its options (and ρ∞);
+/// `track_energy` switches on its energy tracking (IntegratorStats::max_energy_error), an output
+/// that costs one energy evaluation per step.
 ORTHODYN_EXPORT std::unique_ptr<Integrator> MakeSceneIntegrator(const Model& model,
-                                                                const SceneIntegrator& settings);
+                                                                const SceneIntegrator& settings,
+                                                                bool track_energy = false);
 
 /// Runs the scene from its initial state with `settings` and returns the state at each of
 /// scene.reference.times. With error control (rtol > 0), Integrator::Advance from one time to the
 /// next (dopri5 interpolates there); with fixed steps, each interval is cut into equal steps of at
 /// most h (so that the reported h is the one run, and no sliver of a step is left before a
 /// reference time).
+/// With `stats`, the energy is tracked and *stats is the integrator's IntegratorStats at the end
+/// of the run (a work-precision report's steps, residuals and energy drift).
 /// @throws NumericalError as Advance does; std::invalid_argument for a scene without a reference.
 ORTHODYN_EXPORT std::vector<State> RunToReferenceTimes(const Scene& scene,
-                                                       const SceneIntegrator& settings);
+                                                       const SceneIntegrator& settings,
+                                                       IntegratorStats* stats = nullptr);
 
 /// The error of a run as the scene's reference defines it (SceneReference::measure):
 /// - exact: the solution's error (ExactSolution) over the times;
