@@ -116,7 +116,12 @@ std::string PlotScript(const SceneReport& report, const std::filesystem::path& p
     const std::string block =
         "$" + std::string(integrator == "generalized-alpha" ? "galpha" : integrator);
     s += block + " << EOD\n" + data + "EOD\n";
-    plots.push_back(block + " using 1:2 with linespoints lw 2 pt 7 title " + Quote(integrator));
+    // one colour per integrator in every plot, whichever curves a scene has
+    const char* colour = integrator == "rattle"              ? "#9400d3"
+                         : integrator == "generalized-alpha" ? "#009e73"
+                                                             : "#56b4e9";
+    plots.push_back(block + " using 1:2 with linespoints lw 2 pt 7 lc rgb '" + colour + "' title " +
+                    Quote(integrator));
   }
   if (plots.empty()) return std::string();
   std::string published;
