@@ -168,6 +168,28 @@ TEST(CliReport, RendersAPngAndAReportThatEmbedsIt) {
   EXPECT_THAT(md, HasSubstr("- published CPU: a made-up paper 0.0002 s at error 1e-06"));
 }
 
+// With h_min = 0.03 s, dopri5's first step of 0.04 s has a local error estimate about 30 times
+// tol = 1e-10, and a step of 0.03 s would still be (3/4)⁵ · 30 ≈ 7 times over: that rung must
+// stop with a NumericalError, and is listed in report.md, not in the CSV; tol = 1e-3 runs.
+TEST(CliReport, AFailedRungIsListedInTheReportAndNotInTheCsv) {
+  const std::filesystem::path file = TempPath(".xml"), dir = TempPath(".report");
+  std::string scene = kReportTopScene;
+  scene.replace(scene.find("h='0.04'"), 8, "h='0.04' h_min='0.03'");
+  std::ofstream(file) << scene;
+  const Result r =
+      RunCli({"report", file.string(), "--out", dir.string(), "--integrators", "dopri5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string csv = ReadFile(dir / "results.csv");
+  EXPECT_THAT(csv, HasSubstr("small-top,dopri5,tol=0.001,"));
+  EXPECT_THAT(csv, ::testing::Not(HasSubstr("tol=1e-10")));
+  const std::string md = ReadFile(dir / "report.md");
+  EXPECT_THAT(md, HasSubstr("Failed rungs:"));
+  EXPECT_THAT(md, HasSubstr("- dopri5 tol=1e-10 ("));
+  EXPECT_THAT(md, HasSubstr("below h_min = 0.03"));
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(file);
+}
+
 TEST(CliReportBadInput, AnUnknownSceneFileIsBadInputNamingThePath) {
   const std::filesystem::path dir = TempPath(".report");
   const std::string missing = (std::filesystem::path(::testing::TempDir()) / "no-such-scene.xml");
