@@ -16,4 +16,10 @@
   <integrator name="rattle" h="1e-3"/>
   <duration value="2"/>
   <output bodies="rod" joints="hinge" multipliers="hinge"/>
+  <!-- The damper makes the pendulum have no closed form: a self-reference. -->
+  <reference kind="self" times="1 2"
+             source="Self-reference: this scene run by dopri5 at rtol 1e-12, atol 1e-14 (not an independent solution)"
+             measure="The largest difference of any body coordinate (R entries, positions in m) from the self-reference at t = 1 and 2 s.">
+    <self name="dopri5" rtol="1e-12" atol="1e-14" h="1e-3"/>
+  </reference>
 </scene>

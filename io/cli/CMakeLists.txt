@@ -23,6 +23,7 @@ add_library(orthodyn-cli-objects STATIC
   scene_csv.cc
   scene_simulate.cc
   simulate_batch.cc
+  step_statistics.cc
   trajectory_csv.cc)
 target_include_directories(orthodyn-cli-objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(orthodyn-cli-objects PUBLIC orthodyn::orthodyn CLI11::CLI11)

@@ -19,6 +19,7 @@
 #include "progress_bar.h"
 #include "scene_simulate.h"
 #include "simulate_batch.h"
+#include "step_statistics.h"
 #include "trajectory_csv.h"
 
 namespace orthodyn::cli {
@@ -82,18 +83,7 @@ void PrintSummary(const SimulateArguments& args, const Robot& robot, const StepP
   line(drift);
   line(fmt::format("initial energy: {:.9g} J", energy.initial));
   line(fmt::format("non-conservative work: {:.9g} J", energy.work));
-  line(fmt::format("newton iterations per step: {:.4g}",
-                   stats.steps > 0 ? static_cast<double>(stats.newton_iterations) /
-                                         static_cast<double>(stats.steps)
-                                   : 0.0));
-  line(fmt::format("factorizations: {}", stats.numeric_factorizations));
-  line(fmt::format(
-      "rejected steps: {} (Newton did not converge {}, factorization failed {}, not finite {}, "
-      "error above tolerance {})",
-      stats.rejected_steps, stats.rejected_newton, stats.rejected_factorization,
-      stats.rejected_not_finite, stats.rejected_error));
-  line(fmt::format("integrator steps: {} (h from {:.3g} to {:.3g} s)", stats.steps, stats.min_step,
-                   stats.max_step));
+  AppendStepStatistics(stats, &out);
   if (!args.out.empty()) line(fmt::format("trajectory: {}", args.out));
   std::cout << out << std::flush;
 }

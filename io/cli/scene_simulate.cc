@@ -16,11 +16,9 @@
 #include "orthodyn/core/error.h"
 #include "orthodyn/io/scene.h"
 #include "orthodyn/joints/registry.h"
-#include "orthodyn/solvers/dopri5.h"
-#include "orthodyn/solvers/generalized_alpha.h"
-#include "orthodyn/solvers/rattle.h"
 #include "progress_bar.h"
 #include "scene_csv.h"
+#include "step_statistics.h"
 
 namespace orthodyn::cli {
 namespace {
@@ -69,26 +67,13 @@ SceneRun Settings(const SimulateArguments& args, const Scene& scene) {
 }
 
 // The integrator with the energy tracked (the summary reports it) and the scene's ρ∞.
-std::unique_ptr<Integrator> MakeSceneIntegrator(const SceneRun& run, const Model& model) {
-  std::unique_ptr<Integrator> integrator;
-  if (run.integrator == "rattle") {
-    RattleOptions options;
-    options.track_energy = true;
-    integrator = std::make_unique<Rattle>(model, options);
-  } else if (run.integrator == "generalized-alpha") {
-    GeneralizedAlphaOptions options;
-    options.track_energy = true;
-    options.rho_infinity = run.rho_infinity;
-    integrator = std::make_unique<GeneralizedAlpha>(model, options);
-  } else if (run.integrator == "dopri5") {
-    Dopri5Options options;
-    options.track_energy = true;
-    integrator = std::make_unique<Dopri5>(model, options);
-  } else {
-    integrator = MakeIntegrator(run.integrator, model);
-  }
-  integrator->set_options(run.options);
-  return integrator;
+std::unique_ptr<Integrator> MakeRunIntegrator(const SceneRun& run, const Model& model) {
+  SceneIntegrator settings;
+  settings.name = run.integrator;
+  settings.h = run.dt;
+  settings.options = run.options;
+  settings.rho_infinity = run.rho_infinity;
+  return MakeSceneIntegrator(model, settings, /*track_energy=*/true);
 }
 
 void RefuseUrdfFlags(const SimulateArguments& args) {
@@ -151,18 +136,7 @@ void PrintSummary(const SimulateArguments& args, const Scene& scene, const Scene
   } else {
     line("energy drift: not tracked (a force element is not conservative)");
   }
-  line(fmt::format("newton iterations per step: {:.4g}",
-                   stats.steps > 0 ? static_cast<double>(stats.newton_iterations) /
-                                         static_cast<double>(stats.steps)
-                                   : 0.0));
-  line(fmt::format("factorizations: {}", stats.numeric_factorizations));
-  line(fmt::format(
-      "rejected steps: {} (Newton did not converge {}, factorization failed {}, not finite {}, "
-      "error above tolerance {})",
-      stats.rejected_steps, stats.rejected_newton, stats.rejected_factorization,
-      stats.rejected_not_finite, stats.rejected_error));
-  line(fmt::format("integrator steps: {} (h from {:.3g} to {:.3g} s)", stats.steps, stats.min_step,
-                   stats.max_step));
+  AppendStepStatistics(stats, &out);
   if (!args.out.empty()) line(fmt::format("trajectory: {}", args.out));
   std::cout << out << std::flush;
 }
@@ -175,7 +149,7 @@ int RunSceneSimulate(const SimulateArguments& args) {
   Scene scene = LoadSceneFile(args.robot.file, registry);
   const SceneRun run = Settings(args, scene);
   const StepPlan plan = PlanSteps(run.duration, run.dt);
-  std::unique_ptr<Integrator> integrator = MakeSceneIntegrator(run, scene.model);
+  std::unique_ptr<Integrator> integrator = MakeRunIntegrator(run, scene.model);
   State& state = scene.state;
 
   std::unique_ptr<SceneCsv> csv;
