@@ -14,7 +14,6 @@ orthodyn_add_room(io DEPENDS solvers SOURCES
   src/scene_reference.cc
   src/scene_settings.cc
   src/scene_state.cc
-  src/tabulated_joint_effort.cc
   src/urdf_conversion.cc
   src/urdf_coordinates.cc
   src/urdf_document.cc

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "bound_joint_input.h"
@@ -162,6 +163,53 @@ void JointEffort::AddGeneralizedForce(const Model& model, const State& state,
   internal::VelocityMap V(joint.num_velocities(), kBodyCoords * joint.num_bodies());
   joint.CalcVelocityMap(bound.in, V);
   internal::ScatterEffort(joint, V, tau_, f);
+}
+
+TabulatedJointEffort::TabulatedJointEffort(std::string name, JointIndex joint,
+                                           std::vector<double> times, Eigen::MatrixXd values)
+    : ForceElement(std::move(name)),
+      joint_(joint),
+      times_(std::move(times)),
+      values_(std::move(values)) {
+  if (times_.empty() || static_cast<Eigen::Index>(times_.size()) != values_.cols()) {
+    throw ModelError(fmt::format("force element '{}': {} times for {} samples", this->name(),
+                                 times_.size(), values_.cols()));
+  }
+  for (size_t k = 1; k < times_.size(); ++k) {
+    if (!(times_[k] > times_[k - 1])) {
+      throw ModelError(
+          fmt::format("force element '{}': sample times must increase, got {} after {}",
+                      this->name(), times_[k], times_[k - 1]));
+    }
+  }
+  RequireFinite(values_.allFinite(), this->name());
+}
+
+void TabulatedJointEffort::CheckModel(const Model& model) const {
+  CheckJoint(model, joint_, name(), static_cast<int>(values_.rows()), "each sample");
+}
+
+void TabulatedJointEffort::AddGeneralizedForce(const Model& model, const State& state,
+                                               Eigen::Ref<Eigen::VectorXd> f) const {
+  // τ(t): the interval [t_k, t_k+1] that holds t, found by bisection
+  internal::JointVector tau(values_.rows());
+  const double t = state.t;
+  if (t <= times_.front()) {
+    tau = values_.col(0);
+  } else if (t >= times_.back()) {
+    tau = values_.col(values_.cols() - 1);
+  } else {
+    const auto upper = std::upper_bound(times_.begin(), times_.end(), t);
+    const auto k = static_cast<size_t>(upper - times_.begin()) - 1;
+    const double s = (t - times_[k]) / (times_[k + 1] - times_[k]);
+    tau = (1.0 - s) * values_.col(static_cast<Eigen::Index>(k)) +
+          s * values_.col(static_cast<Eigen::Index>(k) + 1);
+  }
+  const Joint& joint = model.joint(joint_);
+  const internal::BoundInput bound(joint, state);
+  internal::VelocityMap V(joint.num_velocities(), kBodyCoords * joint.num_bodies());
+  joint.CalcVelocityMap(bound.in, V);
+  internal::ScatterEffort(joint, V, tau, f);
 }
 
 JointSpringDamper::JointSpringDamper(std::string name, JointIndex joint, double stiffness,

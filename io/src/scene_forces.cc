@@ -14,7 +14,6 @@
 #include "orthodyn/core/joint_force_elements.h"
 #include "orthodyn/io/scene_error.h"
 #include "scene_build.h"
-#include "tabulated_joint_effort.h"
 
 namespace orthodyn::internal {
 namespace {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "orthodyn/core/compliant_rows.h"
 #include "orthodyn/core/force_element.h"
@@ -22,6 +23,26 @@ class ORTHODYN_EXPORT JointEffort final : public ForceElement {
  private:
   JointIndex joint_;
   Eigen::VectorXd tau_;
+};
+
+/// An effort on a joint's velocities tabulated over time: τ(t) by linear interpolation between the
+/// samples, held at the first (last) sample's value before (after) them; applied as JointEffort,
+/// f += Vᵀ τ(t).
+class ORTHODYN_EXPORT TabulatedJointEffort final : public ForceElement {
+ public:
+  /// `times` strictly increasing, one column of `values` (nv × samples) per time.
+  /// @throws ModelError naming the element for unsorted times, sizes that do not match or a value
+  ///   that is not finite.
+  TabulatedJointEffort(std::string name, JointIndex joint, std::vector<double> times,
+                       Eigen::MatrixXd values);
+  void AddGeneralizedForce(const Model& model, const State& state,
+                           Eigen::Ref<Eigen::VectorXd> f) const override;
+  void CheckModel(const Model& model) const override;
+
+ private:
+  JointIndex joint_;
+  std::vector<double> times_;
+  Eigen::MatrixXd values_;
 };
 
 /// A spring-damper on a joint's coordinates: τ = −k (q − q₀) − d v, coordinate by coordinate
