@@ -72,9 +72,11 @@ TEST(Particle, FallsFreelyWithEveryIntegratorAndNeverTurns) {
     const double t = steps * h;
     const Vec3 exact = a0 + v0 * t + 0.5 * t * t * kParticleGravity;
     const double scale = std::max(1.0, exact.cwiseAbs().maxCoeff());
-    EXPECT_LE((s.a(BodyIndex(0)) - exact).cwiseAbs().maxCoeff(), 64 * steps * kParticleEpsilon * scale)
+    EXPECT_LE((s.a(BodyIndex(0)) - exact).cwiseAbs().maxCoeff(),
+              64 * steps * kParticleEpsilon * scale)
         << name;
-    EXPECT_LE((s.R(BodyIndex(0)) - R0).cwiseAbs().maxCoeff(), 64 * steps * kParticleEpsilon) << name;
+    EXPECT_LE((s.R(BodyIndex(0)) - R0).cwiseAbs().maxCoeff(), 64 * steps * kParticleEpsilon)
+        << name;
   }
 }
 
