@@ -116,7 +116,7 @@ CLI::App* AddReportCommand(CLI::App* app, ReportArguments* args) {
                       "rattle, generalized-alpha, dopri5)");
   command->add_option("--max-rung-cpu", args->max_rung_cpu,
                       "a ladder stops after a rung that took more CPU seconds than this "
-                      "(default 60)");
+                      "(default 20)");
   return command;
 }
 

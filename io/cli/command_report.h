@@ -10,9 +10,11 @@ namespace orthodyn::cli {
 struct ReportArguments {
   std::vector<std::string> scenes;
   std::string out = "report";
-  int rungs = 6;               ///< fixed-step rungs: h ... h/2^(rungs−1)
-  std::string integrators;     ///< empty: all (ReportIntegrators()); else names, spaces or commas
-  double max_rung_cpu = 60.0;  ///< a ladder stops after a rung that took longer (CPU s)
+  int rungs = 6;            ///< fixed-step rungs: h ... h/2^(rungs−1)
+  std::string integrators;  ///< empty: all (ReportIntegrators()); else names, spaces or commas
+  /// A ladder stops after a rung that took longer (CPU s); 20 keeps a report over every benchmark
+  /// scene of examples/scenes within 10 minutes (A01 and A02 are the long ones).
+  double max_rung_cpu = 20.0;
 };
 
 /// Registers the subcommand on `app`; the arguments land in `args`.
