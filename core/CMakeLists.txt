@@ -4,6 +4,7 @@ orthodyn_add_room(core SOURCES
   src/compliant_rows.cc
   src/error.cc
   src/force_element.cc
+  src/force_element_spec.cc
   src/invariants.cc
   src/jacobi_elliptic.cc
   src/joint.cc

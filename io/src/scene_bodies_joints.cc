@@ -94,6 +94,24 @@ void AddBodies(SceneBuild* build) {
   }
 }
 
+void FailFromSpec(const SceneDocument& doc, const SceneElement& e, const std::exception& ex) {
+  const std::string text = ex.what();
+  if (text.rfind(doc.source() + ":", 0) == 0) throw SceneError(text);
+  doc.Fail(e, text);
+}
+
+void ReadParams(const SceneDocument& doc, const SceneElement& e, const char* owner,
+                std::map<std::string, std::string>* attributes) {
+  for (const SceneElement* param : Children(e, "param")) {
+    doc.CheckAttributes(*param, {"name", "value"});
+    doc.CheckChildren(*param, {});
+    const std::string key = doc.String(*param, "name");
+    if (!attributes->emplace(key, doc.String(*param, "value")).second) {
+      doc.Fail(*param, fmt::format("duplicate name: the {} has this parameter already", owner));
+    }
+  }
+}
+
 void AddJoints(SceneBuild* build) {
   const SceneDocument& doc = build->doc;
   for (const SceneElement* e : Children(doc.root(), "joint")) {
@@ -147,23 +165,13 @@ void AddJoints(SceneBuild* build) {
       if (limit->Attribute("effort")) spec.effort_limit = doc.Numbers(*limit, "effort");
       if (limit->Attribute("velocity")) spec.velocity_limit = doc.Numbers(*limit, "velocity");
     }
-    for (const SceneElement* param : Children(*e, "param")) {
-      doc.CheckAttributes(*param, {"name", "value"});
-      doc.CheckChildren(*param, {});
-      const std::string key = doc.String(*param, "name");
-      if (!spec.attributes.emplace(key, doc.String(*param, "value")).second) {
-        doc.Fail(*param, "duplicate name: the joint has this parameter already");
-      }
-    }
+    ReadParams(doc, *e, "joint", &spec.attributes);
     try {
       build->builder.AddJoint(build->registry.Create(spec, build->builder));
     } catch (const SceneError&) {
       throw;
     } catch (const std::exception& ex) {
-      // the registry's and the joint's messages start with spec.Label(): file, line, joint
-      const std::string text = ex.what();
-      if (text.rfind(doc.source() + ":", 0) == 0) throw SceneError(text);
-      doc.Fail(*e, text);
+      FailFromSpec(doc, *e, ex);
     }
   }
 }

@@ -3,10 +3,11 @@
 // What the stages of loading a scene share while the model is being built: the document, the
 // builder, the included URDFs and how a name in the scene (a body, a URDF link, `world`, a joint)
 // resolves. One stage per file: scene_include.cc (<plugin>, <include>), scene_bodies_joints.cc
-// (<body>, <joint>), scene_forces.cc (<gravity>, springs, dampers, efforts), then on the built
-// model scene_state.cc (the initial state) and scene_settings.cc (<integrator>, <duration>,
-// <output>). scene_loader.cc runs them in that order.
+// (<body>, <joint>), scene_forces.cc (<gravity>, springs, dampers, efforts, plugins' <force>), then
+// on the built model scene_state.cc (the initial state) and scene_settings.cc (<integrator>,
+// <duration>, <output>). scene_loader.cc runs them in that order.
 
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -59,8 +60,11 @@ struct SceneBuild {
   /// `world`, a body, or a URDF link (merged links too), from attribute `attribute` of e.
   /// @throws SceneError naming the attribute and the unknown name.
   SceneFrame Frame(const SceneElement& e, const char* attribute) const;
+  /// The same for one name of a list that attribute `attribute` of e gives.
+  SceneFrame Frame(const SceneElement& e, const char* attribute, const std::string& name) const;
   /// A joint named by attribute `attribute` of e.
   JointIndex Joint(const SceneElement& e, const char* attribute) const;
+  JointIndex Joint(const SceneElement& e, const char* attribute, const std::string& name) const;
   /// True when a name is taken by a body or a URDF link.
   bool HasFrame(const std::string& name) const;
 };
@@ -81,6 +85,16 @@ void ReadIntegrator(const SceneDocument& doc, const SceneElement& e, SceneIntegr
 /// <reference> (scene_reference.h), checked against the built model and its initial state: after
 /// ReadSettings (it needs the duration).
 void ReadReference(const SceneDocument& doc, Scene* scene);
+
+/// Rethrows what a registry or a plugin's factory threw for element e as a SceneError: as it is
+/// when the message starts with the spec's Label() (file and line already), else prefixed by e's.
+[[noreturn]] void FailFromSpec(const SceneDocument& doc, const SceneElement& e,
+                               const std::exception& ex);
+
+/// The <param name value> children of e into *attributes (a plugin's parameters); `owner` names
+/// what has them in the message for a duplicate ("joint", "force element").
+void ReadParams(const SceneDocument& doc, const SceneElement& e, const char* owner,
+                std::map<std::string, std::string>* attributes);
 
 /// ForcePath from `attribute` ("compliant", the default, or "explicit").
 ForcePath ReadForcePath(const SceneDocument& doc, const SceneElement& e, const char* attribute);

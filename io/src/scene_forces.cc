@@ -1,5 +1,5 @@
-// <gravity> and the force elements: joint spring-dampers, point-to-point spring-dampers, and joint
-// efforts, constant or tabulated over time.
+// <gravity> and the force elements: joint spring-dampers, point-to-point spring-dampers, joint
+// efforts (constant or tabulated over time), and a plugin's force elements (<force type>).
 
 #include <fmt/format.h>
 
@@ -13,6 +13,7 @@
 #include "orthodyn/core/joint.h"
 #include "orthodyn/core/joint_force_elements.h"
 #include "orthodyn/io/scene_error.h"
+#include "orthodyn/joints/registry.h"
 #include "scene_build.h"
 
 namespace orthodyn::internal {
@@ -49,6 +50,40 @@ std::string NewForceName(SceneBuild* build, const SceneElement& e) {
     build->doc.Fail(e, "duplicate name: a force element has it already");
   }
   return name;
+}
+
+// <force name type bodies joints> with <param> children: a force-element type a plugin registered.
+void AddPluginForceElement(SceneBuild* build, const SceneElement& e) {
+  const SceneDocument& doc = build->doc;
+  doc.CheckAttributes(e, {"name", "type", "bodies", "joints"});
+  doc.CheckChildren(e, {"param"});
+  ForceElementSpec spec;
+  spec.name = NewForceName(build, e);
+  spec.type = doc.String(e, "type");
+  spec.source = doc.Line(e);
+  if (!build->registry.ContainsForceElement(spec.type)) {
+    const std::vector<std::string> known = build->registry.force_element_types();
+    doc.Fail(e, fmt::format("unknown force element type '{}' (registered: {}; a plugin's types "
+                            "need its <plugin>)",
+                            spec.type,
+                            known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
+  }
+  for (const std::string& body : doc.Names(e, "bodies")) {
+    const SceneFrame frame = build->Frame(e, "bodies", body);
+    spec.bodies.push_back(frame.body);
+    spec.body_frames.push_back(frame.X_BF);
+  }
+  for (const std::string& joint : doc.Names(e, "joints")) {
+    spec.joints.push_back(build->Joint(e, "joints", joint));
+  }
+  ReadParams(doc, e, "force element", &spec.attributes);
+  std::unique_ptr<ForceElement> element;
+  try {
+    element = build->registry.CreateForceElement(spec, build->builder);
+  } catch (const std::exception& ex) {
+    FailFromSpec(doc, e, ex);
+  }
+  build->builder.AddForceElement(std::move(element));
 }
 
 }  // namespace
@@ -148,6 +183,8 @@ void AddForceElements(SceneBuild* build) {
         }
         build->builder.AddForceElement(
             std::make_unique<TabulatedJointEffort>(name, j, std::move(times), std::move(values)));
+      } else if (tag == "force") {
+        AddPluginForceElement(build, *e);
       }
     } catch (const SceneError&) {
       throw;

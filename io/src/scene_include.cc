@@ -25,7 +25,11 @@ bool SceneBuild::HasFrame(const std::string& name) const {
 }
 
 SceneFrame SceneBuild::Frame(const SceneElement& e, const char* attribute) const {
-  const std::string name = doc.String(e, attribute);
+  return Frame(e, attribute, doc.String(e, attribute));
+}
+
+SceneFrame SceneBuild::Frame(const SceneElement& e, const char* attribute,
+                             const std::string& name) const {
   if (name == "world") return SceneFrame{};
   if (const std::optional<BodyIndex> b = builder.FindBody(name))
     return SceneFrame{*b, Mat34::Identity()};
@@ -38,7 +42,11 @@ SceneFrame SceneBuild::Frame(const SceneElement& e, const char* attribute) const
 }
 
 JointIndex SceneBuild::Joint(const SceneElement& e, const char* attribute) const {
-  const std::string name = doc.String(e, attribute);
+  return Joint(e, attribute, doc.String(e, attribute));
+}
+
+JointIndex SceneBuild::Joint(const SceneElement& e, const char* attribute,
+                             const std::string& name) const {
   if (const std::optional<JointIndex> j = builder.FindJoint(name)) return *j;
   doc.Fail(e, fmt::format("attribute '{}': unknown joint '{}'", attribute, name));
 }

@@ -45,8 +45,8 @@ void CheckRoot(const internal::SceneDocument& doc) {
   const internal::SceneElement& root = doc.root();
   doc.CheckAttributes(root, {"name"});
   doc.CheckChildren(root, {"plugin", "include", "gravity", "body", "joint", "joint_spring_damper",
-                           "point_spring_damper", "effort", "state", "integrator", "duration",
-                           "output", "reference"});
+                           "point_spring_damper", "effort", "force", "state", "integrator",
+                           "duration", "output", "reference"});
   for (const char* tag : {"gravity", "state", "integrator", "duration", "output", "reference"}) {
     const std::vector<const internal::SceneElement*> all = internal::Children(root, tag);
     if (all.size() > 1) {

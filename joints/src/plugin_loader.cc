@@ -63,6 +63,11 @@ void JointRegistry::LoadPlugin(const std::filesystem::path& path) {
   // Registration is all or nothing: if the plugin fails half way, the types it registered before
   // failing are removed again.
   std::map<std::string, JointFactory> saved = factories_;
+  std::map<std::string, ForceElementFactory> saved_forces = force_factories_;
+  const auto restore = [&] {
+    factories_ = std::move(saved);
+    force_factories_ = std::move(saved_forces);
+  };
   std::array<char, 1024> error{};
   int status = 0;
   try {
@@ -70,13 +75,13 @@ void JointRegistry::LoadPlugin(const std::filesystem::path& path) {
     status = entry(this, kPluginAbiVersion, error.data(), error.size());
   } catch (const std::exception& e) {
     // Only a hand-written entry point lets an exception out; ORTHODYN_JOINT_PLUGIN catches them.
-    factories_ = std::move(saved);
+    restore();
     throw PluginError(
         fmt::format("JointRegistry::LoadPlugin(): '{}': registration failed: {}", file, e.what()));
   }
   error.back() = '\0';
   if (status == 0) return;
-  factories_ = std::move(saved);
+  restore();
   if (status > 0) {
     throw PluginError(fmt::format(
         "JointRegistry::LoadPlugin(): '{}': built against plugin interface version {}, this "

@@ -35,6 +35,70 @@ size_t EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+template <typename Factory>
+std::vector<std::string> TypeNames(const std::map<std::string, Factory>& factories) {
+  std::vector<std::string> names;
+  names.reserve(factories.size());
+  for (const auto& entry : factories) names.push_back(entry.first);  // std::map: already sorted
+  return names;
+}
+
+// Joint and force-element types follow one naming rule and give the same messages.
+template <typename Factory>
+void AddFactory(std::map<std::string, Factory>* factories, const char* caller, const char* kind,
+                bool vendor_prefix_required, std::string type, Factory factory) {
+  if (type.empty()) {
+    throw std::invalid_argument(fmt::format("{}: the {} type name is empty", caller, kind));
+  }
+  if (!factory) {
+    throw std::invalid_argument(
+        fmt::format("{}: {} type '{}': the factory is empty", caller, kind, type));
+  }
+  if (vendor_prefix_required && !HasVendorPrefix(type)) {
+    throw std::invalid_argument(fmt::format(
+        "{}: {} type '{}' registered by a plugin has no vendor prefix; plugin types must be named "
+        "'vendor.name' (e.g. 'acme.gear'), which keeps plain names free for built-ins",
+        caller, kind, type));
+  }
+  if (factories->count(type) != 0) {
+    throw std::invalid_argument(
+        fmt::format("{}: {} type '{}' is already registered", caller, kind, type));
+  }
+  factories->emplace(std::move(type), std::move(factory));
+}
+
+template <typename Factory, typename Spec>
+auto CreateFrom(const std::map<std::string, Factory>& factories, const char* caller,
+                const char* kind, const Spec& spec, const ModelBuilder& model) {
+  // Messages start where the spec came from (a file and line), else with the caller.
+  const std::string where = spec.source.empty() ? std::string(caller) : spec.source;
+  const auto it = factories.find(spec.type);
+  if (it == factories.end()) {
+    std::string message = fmt::format(
+        "{}: {} '{}': unknown {} type '{}'; registered types: {}", where, kind, spec.name, kind,
+        spec.type,
+        factories.empty() ? "(none)" : fmt::format("{}", fmt::join(TypeNames(factories), ", ")));
+    // A near miss is most likely a typo; name it.
+    const std::string* closest = nullptr;
+    size_t best = 3;  // suggest only within two edits
+    for (const auto& entry : factories) {
+      const size_t distance = EditDistance(spec.type, entry.first);
+      if (distance < best) {
+        best = distance;
+        closest = &entry.first;
+      }
+    }
+    if (closest != nullptr) message += fmt::format(" (did you mean '{}'?)", *closest);
+    throw ModelError(message);
+  }
+  auto made = it->second(spec, model);
+  if (made == nullptr) {
+    throw std::logic_error(fmt::format("{}: {} '{}': the factory of {} type '{}' returned null",
+                                       where, kind, spec.name, kind, spec.type));
+  }
+  return made;
+}
+
 }  // namespace
 
 JointRegistry::JointRegistry() = default;
@@ -43,25 +107,8 @@ JointRegistry::JointRegistry(JointRegistry&&) noexcept = default;
 JointRegistry& JointRegistry::operator=(JointRegistry&&) noexcept = default;
 
 void JointRegistry::Register(std::string type, JointFactory factory) {
-  if (type.empty()) {
-    throw std::invalid_argument("JointRegistry::Register(): the joint type name is empty");
-  }
-  if (!factory) {
-    throw std::invalid_argument(
-        fmt::format("JointRegistry::Register(): joint type '{}': the factory is empty", type));
-  }
-  if (registering_plugin_ && !HasVendorPrefix(type)) {
-    throw std::invalid_argument(fmt::format(
-        "JointRegistry::Register(): joint type '{}' registered by a plugin has no vendor prefix; "
-        "plugin types must be named 'vendor.name' (e.g. 'acme.gear'), which keeps plain names "
-        "free for built-in joints",
-        type));
-  }
-  if (factories_.count(type) != 0) {
-    throw std::invalid_argument(
-        fmt::format("JointRegistry::Register(): joint type '{}' is already registered", type));
-  }
-  factories_.emplace(std::move(type), std::move(factory));
+  AddFactory(&factories_, "JointRegistry::Register()", "joint", registering_plugin_,
+             std::move(type), std::move(factory));
 }
 
 void JointRegistry::Register(std::string type, SpecJointFactory factory) {
@@ -83,40 +130,28 @@ std::unique_ptr<Joint> JointRegistry::Create(const JointSpec& spec) const {
 
 std::unique_ptr<Joint> JointRegistry::Create(const JointSpec& spec,
                                              const ModelBuilder& model) const {
-  // Messages start where the spec came from (a file and line), else with this function.
-  const std::string where = spec.source.empty() ? "JointRegistry::Create()" : spec.source;
-  const auto it = factories_.find(spec.type);
-  if (it == factories_.end()) {
-    std::string message = fmt::format(
-        "{}: joint '{}': unknown joint type '{}'; registered types: {}", where, spec.name,
-        spec.type, factories_.empty() ? "(none)" : fmt::format("{}", fmt::join(types(), ", ")));
-    // A near miss is most likely a typo; name it.
-    const std::string* closest = nullptr;
-    size_t best = 3;  // suggest only within two edits
-    for (const auto& [type, factory] : factories_) {
-      const size_t distance = EditDistance(spec.type, type);
-      if (distance < best) {
-        best = distance;
-        closest = &type;
-      }
-    }
-    if (closest != nullptr) message += fmt::format(" (did you mean '{}'?)", *closest);
-    throw ModelError(message);
-  }
-  std::unique_ptr<Joint> joint = it->second(spec, model);
-  if (joint == nullptr) {
-    throw std::logic_error(
-        fmt::format("{}: joint '{}': the factory of joint type '{}' returned null", where,
-                    spec.name, spec.type));
-  }
-  return joint;
+  return CreateFrom(factories_, "JointRegistry::Create()", "joint", spec, model);
 }
 
-std::vector<std::string> JointRegistry::types() const {
-  std::vector<std::string> names;
-  names.reserve(factories_.size());
-  for (const auto& entry : factories_) names.push_back(entry.first);  // std::map: already sorted
-  return names;
+std::vector<std::string> JointRegistry::types() const { return TypeNames(factories_); }
+
+void JointRegistry::RegisterForceElement(std::string type, ForceElementFactory factory) {
+  AddFactory(&force_factories_, "JointRegistry::RegisterForceElement()", "force element",
+             /*vendor_prefix_required=*/true, std::move(type), std::move(factory));
+}
+
+bool JointRegistry::ContainsForceElement(const std::string& type) const {
+  return force_factories_.count(type) != 0;
+}
+
+std::unique_ptr<ForceElement> JointRegistry::CreateForceElement(const ForceElementSpec& spec,
+                                                                const ModelBuilder& model) const {
+  return CreateFrom(force_factories_, "JointRegistry::CreateForceElement()", "force element", spec,
+                    model);
+}
+
+std::vector<std::string> JointRegistry::force_element_types() const {
+  return TypeNames(force_factories_);
 }
 
 }  // namespace orthodyn

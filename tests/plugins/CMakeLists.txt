@@ -1,9 +1,13 @@
-# Plugin tests: the registry, JointRegistry::LoadPlugin() and the example acme.screw plugin, each
-# loaded from its built shared library by a path passed in as a compile definition.
+# Plugin tests: the registry, JointRegistry::LoadPlugin() and the example plugins (acme.screw,
+# acme.linear_drag), each loaded from its built shared library by a path passed in as a compile
+# definition.
 
 # The example plugin lives in examples/; build it here too when the examples are switched off.
 if(NOT TARGET acme_screw)
   add_subdirectory(${PROJECT_SOURCE_DIR}/examples/screw_plugin ${CMAKE_CURRENT_BINARY_DIR}/screw_plugin)
+endif()
+if(NOT TARGET acme_drag)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/examples/drag_plugin ${CMAKE_CURRENT_BINARY_DIR}/drag_plugin)
 endif()
 
 # Test plugins for the failure cases, all from one source (test_plugin.cc) built three ways, the way
@@ -25,13 +29,15 @@ orthodyn_add_test(plugins_test SOURCES
   registry_test.cc
   plugin_loader_test.cc
   scene_plugin_test.cc
+  scene_force_plugin_test.cc
   screw_joint_test.cc)
 target_include_directories(plugins_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(plugins_test PRIVATE orthodyn::testing ${CMAKE_DL_LIBS})
 target_compile_definitions(plugins_test PRIVATE
   ORTHODYN_TEST_SCREW_PLUGIN="$<TARGET_FILE:acme_screw>"
+  ORTHODYN_TEST_DRAG_PLUGIN="$<TARGET_FILE:acme_drag>"
   ORTHODYN_TEST_PLUGIN_NO_ENTRY_PATH="$<TARGET_FILE:orthodyn_test_plugin_no_entry>"
   ORTHODYN_TEST_PLUGIN_WRONG_ABI_PATH="$<TARGET_FILE:orthodyn_test_plugin_wrong_abi>"
   ORTHODYN_TEST_PLUGIN_UNPREFIXED_PATH="$<TARGET_FILE:orthodyn_test_plugin_unprefixed>")
-add_dependencies(plugins_test acme_screw orthodyn_test_plugin_no_entry
+add_dependencies(plugins_test acme_screw acme_drag orthodyn_test_plugin_no_entry
                  orthodyn_test_plugin_wrong_abi orthodyn_test_plugin_unprefixed)

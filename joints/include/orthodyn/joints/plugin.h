@@ -1,8 +1,9 @@
 #pragma once
 
 /// @file
-/// Writing a joint plugin: a shared library (CMake `MODULE`) that adds joint types to a
-/// JointRegistry when JointRegistry::LoadPlugin() opens it.
+/// Writing a plugin: a shared library (CMake `MODULE`) that adds joint types, force-element types
+/// or both to a JointRegistry when JointRegistry::LoadPlugin() opens it (examples/screw_plugin
+/// adds a joint, examples/drag_plugin a force element with registry.RegisterForceElement).
 ///
 /// @code
 ///   // acme_gear.cc, built as add_library(acme_gear MODULE acme_gear.cc) linking
@@ -32,8 +33,8 @@
 #include "orthodyn/joints/registry.h"
 
 /// The version of the C++ interface between orthodyn and its joint plugins. Bumped whenever
-/// Joint's virtual table (a virtual function added, removed, reordered or re-typed), the layout of
-/// JointInput or the layout of JointSpec changes — anything that makes a plugin compiled against
+/// Joint's or ForceElement's virtual table (a virtual function added, removed, reordered or
+/// re-typed), the layout of JointInput, JointSpec or ForceElementSpec changes — anything that makes a plugin compiled against
 /// the old headers misbehave against the new library. Starts at 1.
 #define ORTHODYN_PLUGIN_ABI_VERSION 2
 
