@@ -12,6 +12,7 @@ add_library(orthodyn-cli-objects STATIC
   command_simulate.cc
   cpu_time.cc
   exit_status.cc
+  json_output.cc
   number_list.cc
   progress_bar.cc
   report_csv.cc
@@ -21,6 +22,8 @@ add_library(orthodyn-cli-objects STATIC
   report_run.cc
   robot_setup.cc
   scene_csv.cc
+  scene_dynamics.cc
+  scene_info.cc
   scene_simulate.cc
   simulate_batch.cc
   step_statistics.cc

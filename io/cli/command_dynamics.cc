@@ -5,68 +5,43 @@
 
 #include <cmath>
 #include <iostream>
-#include <iterator>
 #include <vector>
 
 #include "exit_status.h"
+#include "json_output.h"
 #include "number_list.h"
 #include "orthodyn/core/error.h"
+#include "orthodyn/io/scene.h"
+#include "scene_dynamics.h"
 
 namespace orthodyn::cli {
-namespace {
-
-void AppendJsonString(std::string* out, const std::string& s) {
-  out->push_back('"');
-  for (const char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out->push_back('\\');
-      out->push_back(c);
-    } else if (u < 0x20) {
-      fmt::format_to(std::back_inserter(*out), "\\u{:04x}", static_cast<unsigned>(u));
-    } else {
-      out->push_back(c);  // UTF-8 passes through
-    }
-  }
-  out->push_back('"');
-}
-
-void AppendStrings(std::string* out, const std::vector<std::string>& names) {
-  out->push_back('[');
-  for (size_t k = 0; k < names.size(); ++k) {
-    if (k > 0) *out += ", ";
-    AppendJsonString(out, names[k]);
-  }
-  out->push_back(']');
-}
-
-template <typename Vector>
-void AppendNumbers(std::string* out, const Vector& x) {
-  out->push_back('[');
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    if (i > 0) *out += ", ";
-    fmt::format_to(std::back_inserter(*out), "{:.17g}", x(i));
-  }
-  out->push_back(']');
-}
-
-}  // namespace
 
 CLI::App* AddDynamicsCommand(CLI::App* app, DynamicsArguments* args) {
   CLI::App* command = app->add_subcommand(
-      "dynamics", "print the joint accelerations qdd for (q, v, tau) as one line of JSON");
+      "dynamics",
+      "print the joint accelerations qdd for (q, v, tau), or at a scene's initial state, as one "
+      "line of JSON");
   AddRobotArguments(command, &args->robot, /*base_state=*/true);
-  command
-      ->add_option("--q", args->q,
-                   "joint positions in URDF order (movable joints, mimic followers excluded), "
-                   "separated by spaces or commas")
-      ->required();
-  command->add_option("--v", args->v, "joint velocities, same order")->required();
-  command->add_option("--tau", args->tau, "joint efforts, same order")->required();
+  // Required for a URDF, refused for a scene (its <state> and force elements say them), so
+  // RunDynamics checks them once it knows which the file is.
+  args->q_option =
+      command->add_option("--q", args->q,
+                          "joint positions in URDF order (movable joints, mimic followers "
+                          "excluded), separated by spaces or commas; required for a URDF");
+  args->v_option = command->add_option("--v", args->v, "joint velocities, same order");
+  args->tau_option = command->add_option("--tau", args->tau, "joint efforts, same order");
   return command;
 }
 
 int RunDynamics(const DynamicsArguments& args) {
+  if (IsSceneFile(args.robot.file)) return RunSceneDynamics(args);
+  for (const auto& [option, flag] :
+       {std::pair{args.q_option, "--q"}, std::pair{args.v_option, "--v"},
+        std::pair{args.tau_option, "--tau"}}) {
+    if (option != nullptr && option->count() == 0) {
+      throw BadInput(fmt::format("{}: {} is required for a URDF", args.robot.file, flag));
+    }
+  }
   const BaseState base = ParseBaseState(args.robot);
   Robot robot = LoadRobot(args.robot);
   const Eigen::VectorXd q =
@@ -102,19 +77,19 @@ int RunDynamics(const DynamicsArguments& args) {
   }
 
   std::string out = "{\"joints\": ";
-  AppendStrings(&out, robot.joint_names());
+  AppendJsonStrings(&out, robot.joint_names());
   const std::vector<std::string> coordinates = CoordinateNames(robot);
   if (coordinates.size() != robot.joint_names().size()) {
     out += ", \"coordinates\": ";
-    AppendStrings(&out, coordinates);
+    AppendJsonStrings(&out, coordinates);
   }
   out += ", \"qdd\": ";
-  AppendNumbers(&out, qdd);
+  AppendJsonNumbers(&out, qdd);
   if (robot.floating_base()) {
     out += ", \"base_acceleration\": {\"omega_dot\": ";
-    AppendNumbers(&out, base_acceleration.omega_dot);
+    AppendJsonNumbers(&out, base_acceleration.omega_dot);
     out += ", \"v_dot\": ";
-    AppendNumbers(&out, base_acceleration.v_dot);
+    AppendJsonNumbers(&out, base_acceleration.v_dot);
     out += "}";
   }
   out += "}\n";

@@ -9,9 +9,11 @@
 
 #include "exit_status.h"
 #include "orthodyn/core/model.h"
+#include "orthodyn/io/scene.h"
 #include "orthodyn/io/urdf_loader.h"
 #include "orthodyn/joints/registry.h"
 #include "robot_setup.h"
+#include "scene_info.h"
 
 namespace orthodyn::cli {
 namespace {
@@ -66,19 +68,19 @@ std::string DescribeJoint(const Joint& joint, double friction, bool damped) {
 }  // namespace
 
 CLI::App* AddInfoCommand(CLI::App* app, InfoArguments* args) {
-  CLI::App* command =
-      app->add_subcommand("info", "print the bodies, joints, masses and couplings of a URDF");
-  command->add_option("FILE", args->file, "the robot's URDF file")->required();
+  CLI::App* command = app->add_subcommand(
+      "info", "print the bodies, joints, masses and couplings of a URDF or a scene");
+  command->add_option("FILE", args->file, "the robot's URDF file, or a scene file")->required();
   command->add_flag("--floating-base", args->floating_base,
                     "make the root link a free body instead of welding it to the world");
   return command;
 }
 
 int RunInfo(const InfoArguments& args) {
+  if (IsSceneFile(args.file)) return RunSceneInfo(args);
   const JointRegistry registry = JointRegistry::WithBuiltins();
   UrdfOptions options;
   options.floating_base = args.floating_base;
-  RefuseSceneFile(args.file);
   const UrdfModel robot = LoadUrdfFile(args.file, registry, options);
   const Model& model = robot.model;
 

@@ -1,4 +1,4 @@
-// The `orthodyn` command: info, simulate and dynamics on a URDF robot; report on scenes
+// The `orthodyn` command: info, simulate and dynamics on a URDF robot or a scene; report on scenes
 // (io/cli/README.md).
 
 #include <CLI/CLI.hpp>

@@ -6,7 +6,6 @@
 #include "exit_status.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/model.h"
-#include "orthodyn/io/scene.h"
 
 namespace orthodyn::cli {
 
@@ -55,17 +54,7 @@ BaseState ParseBaseState(const RobotArguments& args) {
   return base;
 }
 
-void RefuseSceneFile(const std::string& file) {
-  if (IsSceneFile(file)) {
-    throw BadInput(fmt::format(
-        "{}: a scene file (root element <scene>): only `orthodyn simulate` takes one; give this "
-        "command a URDF",
-        file));
-  }
-}
-
 Robot LoadRobot(const RobotArguments& args, RobotOptions options) {
-  RefuseSceneFile(args.file);
   options.urdf.floating_base = args.floating_base;
   options.rattle.track_energy = true;  // the simulate summary reports the energy balance
   Robot robot = Robot::FromUrdfFile(args.file, options);

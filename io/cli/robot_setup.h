@@ -40,10 +40,6 @@ struct BaseState {
 ///   malformed value.
 BaseState ParseBaseState(const RobotArguments& args);
 
-/// @throws BadInput naming the file if it is a scene file (IsSceneFile): the commands other than
-///   simulate take a URDF only.
-void RefuseSceneFile(const std::string& file);
-
 /// Loads the robot, with a free root when --floating-base is given, and `options`' integrator.
 /// @throws UrdfError as Robot::FromUrdfFile; BadInput if --base-pose or --base-twist is given
 ///   and the robot has no floating base after all (a massless root, a root named "world").

@@ -111,6 +111,14 @@ TEST(CliBadUrdf, InfoAndDynamicsReportTheSameWay) {
                  {"--q", "0", "--v", "0", "--tau", "0"}, "dynamics");
 }
 
+// --q, --v and --tau are optional on the command line (a scene gives its own state) but required
+// for a URDF.
+TEST(CliBadUrdf, DynamicsOfAUrdfNeedsTheState) {
+  const std::string file = (kData / "triangle_warning.urdf").string();
+  ExpectBadInput(file, {file, "--v is required for a URDF"}, {"--q", "0", "--tau", "0"},
+                 "dynamics");
+}
+
 // ------------------------------------------------------------------------------------------------
 // bad arguments
 

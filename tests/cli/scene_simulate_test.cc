@@ -91,9 +91,12 @@ TEST(CliSceneSimulate, BadInputNamesTheFileAndLine) {
   Result r = RunCli({"simulate", file.string(), "--q0", "1"});
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, HasSubstr(file.string() + ": --q0: not with a scene file"));
-  r = RunCli({"info", file.string()});
+  r = RunCli({"info", file.string(), "--floating-base"});
   EXPECT_EQ(r.status, 2);
-  EXPECT_THAT(r.err, HasSubstr("only `orthodyn simulate` takes one"));
+  EXPECT_THAT(r.err, HasSubstr(file.string() + ": --floating-base: not with a scene file"));
+  r = RunCli({"dynamics", file.string(), "--q", "0"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr(file.string() + ": --q: not with a scene file"));
   const std::filesystem::path bad = TempPath(".xml");
   std::ofstream(bad) << "<scene>\n<body name='b' mass='-2'/>\n</scene>";
   r = RunCli({"simulate", bad.string()});
@@ -101,6 +104,50 @@ TEST(CliSceneSimulate, BadInputNamesTheFileAndLine) {
   EXPECT_EQ(r.err, "orthodyn: " + bad.string() +
                        ":2: body 'b': mass -2 is not positive (a body "
                        "needs mass > 0)\n");
+}
+
+// `info` on a scene: the loop closures told from the tree joints, and each force element's path.
+TEST(CliSceneInfo, AndrewsTreeJointsLoopClosuresAndForcePaths) {
+  const Result r = RunCli({"info", ORTHODYN_CLI_TEST_DIR "/../../examples/scenes/andrews.xml"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_THAT(r.out, HasSubstr("scene: andrews ("));
+  EXPECT_THAT(r.out, HasSubstr("\nbodies: 7\n"));
+  EXPECT_THAT(r.out, HasSubstr("\njoints: 10 (7 tree joints, 3 others)\n"));
+  EXPECT_THAT(r.out, HasSubstr("  beta: revolute, world -> b1, 5 rows, tree joint"));
+  EXPECT_THAT(r.out, HasSubstr("  E2: point_on_line, b3 -> b2, 2 rows, closes a loop"));
+  EXPECT_THAT(r.out, HasSubstr("  spring: compliant rows"));
+  EXPECT_THAT(r.out, HasSubstr("  mom: explicit force\n"));
+  EXPECT_THAT(r.out, HasSubstr("\nrows: 41 joint, 42 orthonormality (6 per body), 1 compliant\n"));
+  EXPECT_THAT(r.out, HasSubstr("\nreference: published"));
+}
+
+// `dynamics` on a scene: forward dynamics at its initial state. Andrews' squeezing mechanism
+// starts at rest, so its accelerations are those of the Test Set for IVP Solvers (problem
+// ANDREWS, the consistent initial values: beta'' = 14222.4439199541138705911625887, Theta'' =
+// -10666.8329399655854029433719415, the other five 0). The saddle-point solve of these numbers
+// of order 1e4 through bodies of 4 g and lengths of 1 cm loses about 1e-12 relative.
+TEST(CliSceneDynamics, AndrewsStartsWithThePublishedAccelerations) {
+  const Result r = RunCli({"dynamics", ORTHODYN_CLI_TEST_DIR "/../../examples/scenes/andrews.xml"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string& json = r.out;
+  EXPECT_THAT(json, HasSubstr("\"joints\": [\"beta\", \"Theta\", \"gamma\", \"delta\", \"Phi\", "
+                              "\"epsilon\", \"Omega\"]"));
+  const std::string key = "\"qdd\": [";
+  const size_t begin = json.find(key);
+  ASSERT_NE(begin, std::string::npos) << json;
+  std::vector<double> qdd;
+  const char* p = json.c_str() + begin + key.size();
+  for (int k = 0; k < 7; ++k) {
+    char* end = nullptr;
+    qdd.push_back(std::strtod(p, &end));
+    ASSERT_NE(end, p) << json;
+    p = end + 2;  // ", "
+  }
+  const double beta = 14222.4439199541138705911625887, theta = -10666.8329399655854029433719415;
+  EXPECT_NEAR(qdd[0], beta, 1e-9 * beta);
+  EXPECT_NEAR(qdd[1], theta, 1e-9 * beta);
+  for (int k = 2; k < 7; ++k) EXPECT_NEAR(qdd[static_cast<size_t>(k)], 0.0, 1e-9 * beta) << k;
 }
 
 TEST(CliSceneSimulate, TheExampleSceneRuns) {
