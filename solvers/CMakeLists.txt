@@ -15,8 +15,10 @@ orthodyn_add_room(solvers DEPENDS joints SOURCES
   src/kkt_structure.cc
   src/make_integrator.cc
   src/rattle.cc
+  src/redundant_rows.cc
   src/tangent_kkt_augmented.cc
   src/tangent_kkt_diagnosis.cc
+  src/tangent_kkt_redundancy.cc
   src/tangent_kkt_schur.cc
   src/tangent_kkt_solver.cc
   src/workspace.cc)

@@ -5,12 +5,13 @@
      of the first crank, B0, moves at 1 m/s along x (every crank turns at -1 rad/s, the couplers
      translate). Each time the mechanism is horizontal its mobility jumps from 1 to N + 1.
 
-     Joints: a revolute (5 rows) per crank to the ground and per coupler to its crank, and each
-     coupler's far end closed onto the next crank's top by a point_on_line along z (2 rows): the
-     tree keeps every rod in the plane, so these are the only 2 rows each loop needs; 81 * 5 + 40 * 2
-     = 485 independent rows on 486 coordinates away from the horizontal. (A fourth revolute per loop
-     would repeat 3 rows each, 120 redundant rows.) Rods: 1/12 kg m^2 about the transverse axes,
-     1e-4 about their own (it does not act in plane motion). -->
+     Joints: all revolutes, as the benchmark has it: one per crank to the ground, one per coupler
+     to its crank, and one closing each loop at the next crank's top. Each closing revolute repeats
+     3 of its 5 rows (the out-of-plane ones, which the tree already holds), so 120 of the 605 joint
+     rows are redundant: the solvers find them at set-up, name them once (`orthodyn info`) and give
+     them a compliance of 1e-8 of their diagonal, which for exactly dependent rows is their removal
+     (solvers/include/orthodyn/solvers/redundant_rows.h). Rods: 1/12 kg m^2 about the transverse
+     axes, 1e-4 about their own (it does not act in plane motion). -->
 <scene name="iftomm-a02-n40">
   <gravity xyz="0 -9.81 0"/>
   <body name="c0" mass="1"><inertia com="0 0.5 0" ixx="0.0833333333333333" iyy="1e-4" izz="0.0833333333333333"/></body>
@@ -175,46 +176,46 @@
   <joint name="coupler37" type="revolute" parent="c37" child="k37" axis="0 0 1"><parent_frame xyz="0 1 0"/></joint>
   <joint name="coupler38" type="revolute" parent="c38" child="k38" axis="0 0 1"><parent_frame xyz="0 1 0"/></joint>
   <joint name="coupler39" type="revolute" parent="c39" child="k39" axis="0 0 1"><parent_frame xyz="0 1 0"/></joint>
-  <joint name="close0" type="point_on_line" parent="c1" child="k0" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close1" type="point_on_line" parent="c2" child="k1" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close2" type="point_on_line" parent="c3" child="k2" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close3" type="point_on_line" parent="c4" child="k3" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close4" type="point_on_line" parent="c5" child="k4" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close5" type="point_on_line" parent="c6" child="k5" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close6" type="point_on_line" parent="c7" child="k6" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close7" type="point_on_line" parent="c8" child="k7" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close8" type="point_on_line" parent="c9" child="k8" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close9" type="point_on_line" parent="c10" child="k9" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close10" type="point_on_line" parent="c11" child="k10" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close11" type="point_on_line" parent="c12" child="k11" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close12" type="point_on_line" parent="c13" child="k12" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close13" type="point_on_line" parent="c14" child="k13" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close14" type="point_on_line" parent="c15" child="k14" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close15" type="point_on_line" parent="c16" child="k15" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close16" type="point_on_line" parent="c17" child="k16" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close17" type="point_on_line" parent="c18" child="k17" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close18" type="point_on_line" parent="c19" child="k18" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close19" type="point_on_line" parent="c20" child="k19" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close20" type="point_on_line" parent="c21" child="k20" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close21" type="point_on_line" parent="c22" child="k21" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close22" type="point_on_line" parent="c23" child="k22" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close23" type="point_on_line" parent="c24" child="k23" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close24" type="point_on_line" parent="c25" child="k24" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close25" type="point_on_line" parent="c26" child="k25" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close26" type="point_on_line" parent="c27" child="k26" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close27" type="point_on_line" parent="c28" child="k27" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close28" type="point_on_line" parent="c29" child="k28" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close29" type="point_on_line" parent="c30" child="k29" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close30" type="point_on_line" parent="c31" child="k30" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close31" type="point_on_line" parent="c32" child="k31" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close32" type="point_on_line" parent="c33" child="k32" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close33" type="point_on_line" parent="c34" child="k33" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close34" type="point_on_line" parent="c35" child="k34" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close35" type="point_on_line" parent="c36" child="k35" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close36" type="point_on_line" parent="c37" child="k36" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close37" type="point_on_line" parent="c38" child="k37" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close38" type="point_on_line" parent="c39" child="k38" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
-  <joint name="close39" type="point_on_line" parent="c40" child="k39" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close0" type="revolute" parent="c1" child="k0" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close1" type="revolute" parent="c2" child="k1" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close2" type="revolute" parent="c3" child="k2" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close3" type="revolute" parent="c4" child="k3" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close4" type="revolute" parent="c5" child="k4" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close5" type="revolute" parent="c6" child="k5" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close6" type="revolute" parent="c7" child="k6" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close7" type="revolute" parent="c8" child="k7" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close8" type="revolute" parent="c9" child="k8" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close9" type="revolute" parent="c10" child="k9" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close10" type="revolute" parent="c11" child="k10" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close11" type="revolute" parent="c12" child="k11" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close12" type="revolute" parent="c13" child="k12" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close13" type="revolute" parent="c14" child="k13" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close14" type="revolute" parent="c15" child="k14" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close15" type="revolute" parent="c16" child="k15" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close16" type="revolute" parent="c17" child="k16" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close17" type="revolute" parent="c18" child="k17" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close18" type="revolute" parent="c19" child="k18" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close19" type="revolute" parent="c20" child="k19" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close20" type="revolute" parent="c21" child="k20" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close21" type="revolute" parent="c22" child="k21" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close22" type="revolute" parent="c23" child="k22" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close23" type="revolute" parent="c24" child="k23" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close24" type="revolute" parent="c25" child="k24" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close25" type="revolute" parent="c26" child="k25" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close26" type="revolute" parent="c27" child="k26" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close27" type="revolute" parent="c28" child="k27" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close28" type="revolute" parent="c29" child="k28" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close29" type="revolute" parent="c30" child="k29" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close30" type="revolute" parent="c31" child="k30" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close31" type="revolute" parent="c32" child="k31" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close32" type="revolute" parent="c33" child="k32" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close33" type="revolute" parent="c34" child="k33" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close34" type="revolute" parent="c35" child="k34" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close35" type="revolute" parent="c36" child="k35" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close36" type="revolute" parent="c37" child="k36" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close37" type="revolute" parent="c38" child="k37" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close38" type="revolute" parent="c39" child="k38" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
+  <joint name="close39" type="revolute" parent="c40" child="k39" axis="0 0 1"><parent_frame xyz="0 1 0"/><child_frame xyz="1 0 0"/></joint>
   <state>
     <joint name="crank0" q="0" v="-1"/>
     <joint name="crank1" q="0" v="-1"/>

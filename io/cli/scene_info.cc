@@ -14,6 +14,7 @@
 #include "orthodyn/core/model.h"
 #include "orthodyn/io/scene.h"
 #include "orthodyn/joints/registry.h"
+#include "orthodyn/solvers/redundant_rows.h"
 
 namespace orthodyn::cli {
 namespace {
@@ -124,6 +125,12 @@ int RunSceneInfo(const InfoArguments& args) {
   line(fmt::format("gravity: ({:g}, {:g}, {:g}) m/s^2", g.x(), g.y(), g.z()));
   line(fmt::format("rows: {} joint, {} orthonormality (6 per body), {} compliant",
                    model.num_joint_rows(), 6 * model.num_bodies(), model.num_compliant_rows()));
+  try {
+    line("redundant rows: " + FindRedundantRows(model, scene.state).Describe(model));
+  } catch (const NumericalError& e) {
+    line("redundant rows: not determined: forward dynamics at the initial state failed: " +
+         OneLine(e.what()));
+  }
 
   const SceneIntegrator& integrator = scene.integrator;
   std::string settings = fmt::format("integrator: {}, h {:g} s", integrator.name, integrator.h);

@@ -16,6 +16,7 @@
 #include "orthodyn/core/error.h"
 #include "orthodyn/io/scene.h"
 #include "orthodyn/joints/registry.h"
+#include "orthodyn/solvers/redundant_rows.h"
 #include "progress_bar.h"
 #include "scene_csv.h"
 #include "step_statistics.h"
@@ -100,7 +101,8 @@ struct RunTimes {
 
 void PrintSummary(const SimulateArguments& args, const Scene& scene, const SceneRun& run,
                   const StepPlan& plan, const Integrator& integrator, const State& state,
-                  std::int64_t steps_taken, const RunTimes& times, const std::string& status) {
+                  std::int64_t steps_taken, const RunTimes& times, const std::string& status,
+                  const std::string& redundancy) {
   const IntegratorStats& stats = integrator.stats();
   std::string out;
   auto line = [&out](const std::string& text) { out += text + "\n"; };
@@ -117,6 +119,7 @@ void PrintSummary(const SimulateArguments& args, const Scene& scene, const Scene
         fmt::format(" (error control: rtol {:g}, atol {:g})", run.options.rtol, run.options.atol);
   }
   line(integrator_line);
+  if (!redundancy.empty()) line("redundant rows: " + redundancy);
   if (plan.last_step == run.dt) {
     line(fmt::format("dt: {:.6g} s", run.dt));
   } else {
@@ -151,6 +154,14 @@ int RunSceneSimulate(const SimulateArguments& args) {
   const StepPlan plan = PlanSteps(run.duration, run.dt);
   std::unique_ptr<Integrator> integrator = MakeRunIntegrator(run, scene.model);
   State& state = scene.state;
+  // Reported once, at set-up; the integrator's solvers find the same rows at their first step.
+  std::string redundancy;
+  try {
+    const RedundantRows redundant = FindRedundantRows(scene.model, state);
+    if (!redundant.empty()) redundancy = redundant.Describe(scene.model);
+  } catch (const NumericalError&) {
+    // the first step fails the same way and reports it
+  }
 
   std::unique_ptr<SceneCsv> csv;
   if (!args.out.empty()) {
@@ -198,13 +209,13 @@ int RunSceneSimulate(const SimulateArguments& args) {
     }
     PrintError(fmt::format("{}: {}{}", args.robot.file, e.what(), kept));
     PrintSummary(args, scene, run, plan, *integrator, state, steps_taken, times,
-                 fmt::format("numerical failure at t = {:.6g} s", e.time()));
+                 fmt::format("numerical failure at t = {:.6g} s", e.time()), redundancy);
     return kExitNumericalFailure;
   }
   const RunTimes times = elapsed();
   progress.Clear();
   if (csv) csv->Close();
-  PrintSummary(args, scene, run, plan, *integrator, state, steps_taken, times, "ok");
+  PrintSummary(args, scene, run, plan, *integrator, state, steps_taken, times, "ok", redundancy);
   return kExitOk;
 }
 

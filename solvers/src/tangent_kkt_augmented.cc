@@ -144,10 +144,14 @@ void TangentKktSolver::FillAugmented() {
   }
   norm_K0_ = MaxAbs(row_sum);
   for (const int slot : p.diagonal_slot) values[slot] = -regularization_;
+  // A redundant row's compliance is part of the exact matrix K₀ too (MultiplyAugmented).
+  for (const RedundantRows::Entry& e : treated_.rows) {
+    values[p.diagonal_slot[static_cast<size_t>(e.row)]] = -redundant_row_(e.row);
+  }
 }
 
-// y = K₀ z for the equilibrated augmented matrix with the exact (2,2) block 0: the matrix that
-// iterative refinement converges to.
+// y = K₀ z for the equilibrated augmented matrix with the exact (2,2) block, 0 but for the
+// redundant rows' compliance: the matrix that iterative refinement converges to.
 void TangentKktSolver::MultiplyAugmented(const Eigen::VectorXd& z, Eigen::VectorXd* y) {
   const Model& model = *model_;
   const int body_rows = kTangentDim * model.num_bodies();
@@ -168,6 +172,11 @@ void TangentKktSolver::MultiplyAugmented(const Eigen::VectorXd& z, Eigen::Vector
                       z.segment<kTangentDim>(kTangentDim * b.value());
     }
     y->segment(off, joint.num_rows()) = Az;
+    if (!treated_.empty()) {
+      y->segment(off, joint.num_rows()) -=
+          redundant_row_.segment(model.row_group_offset(j), joint.num_rows())
+              .cwiseProduct(z.segment(off, joint.num_rows()));
+    }
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;

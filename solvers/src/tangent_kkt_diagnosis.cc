@@ -116,7 +116,10 @@ void TangentKktSolver::ThrowSingular(const FactorStatus& status, double t) const
       }
     }
     if (augmented) {
-      for (int r = body_rows; r < n; ++r) K(r, r) = 0.0;  // the exact matrix, without δ
+      // the exact matrix, without δ (the redundant rows keep their compliance)
+      for (int r = body_rows; r < n; ++r) {
+        K(r, r) = -redundant_row_(r - body_rows);
+      }
     }
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(K);
     if (eig.info() == Eigen::Success) {

@@ -131,6 +131,12 @@ FactorStatus TangentKktSolver::FillSchur() {
       values[k] *= scale_(row_index[static_cast<size_t>(k)]) * scale_(c);
     }
   }
+  // The redundant rows' compliance, on the unit diagonal of the equilibrated matrix.
+  if (!treated_.empty()) {
+    for (const RedundantRows::Entry& e : treated_.rows) {
+      values[col_ptr[static_cast<size_t>(e.row)]] += redundant_row_(e.row);
+    }
+  }
   return status;
 }
 

@@ -138,6 +138,8 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   }
   sigma_.setZero(structure_->num_rows);
   mu_rhs_.setZero(structure_->num_rows);
+  redundant_row_.setZero(structure_->num_rows);
+  may_have_redundant_rows_ = MayHaveRedundantRows();
   for (Eigen::VectorXd* v : {&compliant_k_, &compliant_d_, &compliant_weight_, &compliance_}) {
     v->setZero(structure_->num_rows - structure_->num_joint_rows);
   }
@@ -262,6 +264,16 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
       }
     }
   }
+  if (!redundancy_checked_) {
+    redundant_ = DetectRedundantRows(kRedundantRowTolerance);
+    redundancy_checked_ = true;
+    TreatAsRedundant(redundant_);
+  }
+  const FactorStatus status = FillAndFactor();
+  if (!status.ok) ThrowSingular(status, t);
+}
+
+FactorStatus TangentKktSolver::FillAndFactor() {
   FactorStatus status;
   if (structure_->use_augmented) {
     EquilibrateAugmented();
@@ -271,7 +283,14 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
   }
   if (status.ok) status = use_simplicial_ ? simplicial_.Factorize() : cholmod_.Factorize();
   if (status.ok) CheckPivots(&status);
-  if (!status.ok) ThrowSingular(status, t);
+  return status;
+}
+
+void TangentKktSolver::TreatAsRedundant(const RedundantRows& rows) {
+  for (const RedundantRows::Entry& e : treated_.rows) redundant_row_(e.row) = 0.0;
+  treated_ = rows;
+  for (const RedundantRows::Entry& e : treated_.rows)
+    redundant_row_(e.row) = kRedundantRowCompliance;
 }
 
 void TangentKktSolver::CheckSolve(const FactorStatus& status) const {

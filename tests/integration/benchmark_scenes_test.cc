@@ -12,6 +12,7 @@
 #include <ctime>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,6 +25,9 @@
 #include "orthodyn/io/scene.h"
 #include "orthodyn/io/scene_reference.h"
 #include "orthodyn/joints/registry.h"
+#include "orthodyn/solvers/forward_dynamics.h"
+#include "orthodyn/solvers/redundant_rows.h"
+#include "orthodyn/solvers/workspace.h"
 #include "testing/constraint_residuals.h"
 
 namespace orthodyn {
@@ -134,15 +138,70 @@ TEST(BenchmarkScenes, IftommA01MeetsTheExactPointAtTwoThousandSeconds) {
   EXPECT_LE(ErrorOf(scene, Setting("dopri5", 1e-3, 1e-10, 1e-12)), 1e-3);
 }
 
-// Issue 11's acceptance: A02 (N = 40) within 1e-3 of the published B0 at t = 1, 5, 10, 20. The
-// model has no redundant rows: 81 revolutes (5 rows) and 40 point_on_line closures (2) leave one
-// degree of freedom of 81 · 6 coordinates. Its horizontal passages are singular (the mobility
-// jumps to N + 1): dopri5 at rtol 1e-8 steps over them, where at rtol 1e-9 a stage lands close
-// enough to one that the factorization fails (a solver matter, reported).
+// Issue 11's acceptance: A02 (N = 40) within 1e-3 of the published B0 at t = 1, 5, 10, 20, with
+// the benchmark's all-revolute loops: 121 revolutes, 605 rows on 486 coordinates, of which the 40
+// closing revolutes repeat 3 each (120 redundant rows, one degree of freedom). Its horizontal
+// passages are singular (the mobility jumps to N + 1): dopri5 at rtol 1e-8 steps over all 20.
 TEST(BenchmarkScenes, IftommA02MeetsThePublishedPoints) {
   const Scene scene = LoadExample("iftomm-a02-n40.xml");
-  EXPECT_EQ(scene.model.num_joint_rows(), 81 * 6 - 1);
+  EXPECT_EQ(scene.model.num_joint_rows(), 121 * 5);
+  const RedundantRows redundant = FindRedundantRows(scene.model, scene.state);
+  EXPECT_EQ(redundant.rows.size(), 120u);
+  for (const RedundantRows::Entry& e : redundant.rows) {
+    EXPECT_EQ(scene.model.joint(e.joint).name().rfind("close", 0), 0u)
+        << "row " << e.row << " of " << scene.model.joint(e.joint).name();
+  }
   EXPECT_LE(ErrorOf(scene, Setting("dopri5", 1e-3, 1e-8, 1e-9)), 1e-3);
+}
+
+// Issue 12: whether a model runs does not depend on its solver path. With thin rods (no axial
+// inertia: the augmented path) and with the axial inertia 1e-4 (the Schur path) A02 moves alike,
+// since the axial inertia does no work in plane motion: over 5 s and its first horizontal
+// passages (the first at t = 0.7216), dopri5 at rtol 1e-8 gives the same B0 on both to 1e-9 (the
+// two factorizations differ in round-off only).
+TEST(BenchmarkScenes, IftommA02MovesAlikeOnBothSolverPaths) {
+  const std::filesystem::path file =
+      std::filesystem::path(ORTHODYN_EXAMPLE_SCENES) / "iftomm-a02-n40.xml";
+  std::string text;
+  {
+    std::FILE* in = std::fopen(file.string().c_str(), "rb");
+    ASSERT_NE(in, nullptr);
+    char buffer[4096];
+    for (size_t n; (n = std::fread(buffer, 1, sizeof(buffer), in)) > 0;) text.append(buffer, n);
+    std::fclose(in);
+  }
+  std::string thin = text;
+  for (size_t at = thin.find("iyy=\"1e-4\""); at != std::string::npos;
+       at = thin.find("iyy=\"1e-4\"", at)) {
+    thin.replace(at, 10, "iyy=\"0\"");
+  }
+  ASSERT_NE(thin, text);
+  JointRegistry registry = JointRegistry::WithBuiltins();
+  const Scene axial = LoadSceneString(text, registry, "a02-axial.xml");
+  const Scene rods = LoadSceneString(thin, registry, "a02-thin.xml");
+  Workspace ws_axial(axial.model), ws_rods(rods.model);
+  CalcForwardDynamics(axial.model, axial.state, &ws_axial);
+  CalcForwardDynamics(rods.model, rods.state, &ws_rods);
+  EXPECT_EQ(ws_axial.solver_method().rfind("Schur", 0), 0u) << ws_axial.solver_method();
+  EXPECT_EQ(ws_rods.solver_method().rfind("augmented", 0), 0u) << ws_rods.solver_method();
+  EXPECT_EQ(ws_axial.redundant_rows().rows.size(), 120u);
+  EXPECT_EQ(ws_rods.redundant_rows().rows.size(), 120u);
+  EXPECT_LE((ws_axial.xddot - ws_rods.xddot).lpNorm<Eigen::Infinity>(),
+            1e-12 * ws_axial.xddot.lpNorm<Eigen::Infinity>());
+
+  const SceneIntegrator setting = Setting("dopri5", 1e-3, 1e-8, 1e-9);
+  State a = axial.state, b = rods.state;
+  const std::unique_ptr<Integrator> on_axial = MakeSceneIntegrator(axial.model, setting);
+  const std::unique_ptr<Integrator> on_rods = MakeSceneIntegrator(rods.model, setting);
+  const Vec3 top(0.0, 1.0, 0.0);
+  for (const double t : {0.7, 1.0, 5.0}) {
+    on_axial->Advance(&a, t, setting.h);
+    on_rods->Advance(&b, t, setting.h);
+    const Vec3 B0_axial = a.R(BodyIndex(0)) * top + a.a(BodyIndex(0));
+    const Vec3 B0_rods = b.R(BodyIndex(0)) * top + b.a(BodyIndex(0));
+    EXPECT_LE((B0_axial - B0_rods).norm(), 1e-9) << "t = " << t;
+    EXPECT_LE(testing::ConstraintResiduals(rods.model, b).position, 1e-9) << "t = " << t;
+  }
 }
 
 // log2 of successive error ratios for h, h/2, h/4, ...

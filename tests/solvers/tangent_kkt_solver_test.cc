@@ -11,6 +11,7 @@
 #include "orthodyn/core/force_element.h"
 #include "orthodyn/joints/registry.h"
 #include "orthodyn/solvers/forward_dynamics.h"
+#include "orthodyn/solvers/redundant_rows.h"
 #include "orthodyn/solvers/workspace.h"
 #include "testing/scenes.h"
 
@@ -172,30 +173,52 @@ TEST(TangentKktSolver, NamesAFreeBodyWithoutInertiaAboutAnAxis) {
 
 // Two spherical joints between the same pair of bodies: their rows are linearly dependent and S
 // is singular. The report names both joints; it never returns a NaN.
-TEST(TangentKktSolver, NamesRedundantJoints) {
+TEST(TangentKktSolver, FindsRedundantJointsAndSolvesAsWithoutThem) {
   ModelBuilder builder;
   const BodyIndex a = builder.AddBody(Body("a", 1.0, Vec3::Zero(), Mat3::Identity()));
   const BodyIndex b = builder.AddBody(Body("b", 1.0, Vec3::Zero(), Mat3::Identity()));
   builder.AddJoint(testing::Spherical("hinge", kWorld, a, Vec3::Zero(), Vec3::Zero()));
   builder.AddJoint(testing::Spherical("first", a, b, Vec3(0.5, 0, 0), Vec3(-0.5, 0, 0)));
   builder.AddJoint(testing::Spherical("second", a, b, Vec3(0.5, 0, 0), Vec3(-0.5, 0, 0)));
+  builder.SetGravity(Vec3(0, 0, -9.81));
   const Model model = std::move(builder).Build();
   State s(model);
   s.X(b).col(3) = Vec3(1.0, 0.0, 0.0);
-  Workspace ws(model);
-  try {
-    CalcForwardDynamics(model, s, &ws);
-    FAIL() << "expected a NumericalError";
-  } catch (const NumericalError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("joint 'first'"));
-    EXPECT_THAT(e.what(), HasSubstr("joint 'second'"));
-    EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("joint 'hinge'")));
-    EXPECT_THAT(e.what(), HasSubstr("redundant"));
+  // The later joint's three rows repeat the earlier one's.
+  const RedundantRows redundant = FindRedundantRows(model, s);
+  ASSERT_EQ(redundant.rows.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(model.joint(redundant.rows[static_cast<size_t>(k)].joint).name(), "second");
+    EXPECT_EQ(redundant.rows[static_cast<size_t>(k)].row_of_joint, k);
   }
+  EXPECT_THAT(redundant.Describe(model),
+              AllOf(HasSubstr("3 redundant constraint rows"), HasSubstr("joint 'second'"),
+                    HasSubstr("closing the loop a - b"), ::testing::Not(HasSubstr("'hinge'"))));
+  // The motion is that of the model without the repeated joint, to round-off; the repeated
+  // joint's multipliers are round-off over the compliance (1e-16 / 1e-8) of the load.
+  ModelBuilder single;
+  single.AddBody(Body("a", 1.0, Vec3::Zero(), Mat3::Identity()));
+  single.AddBody(Body("b", 1.0, Vec3::Zero(), Mat3::Identity()));
+  single.AddJoint(testing::Spherical("hinge", kWorld, a, Vec3::Zero(), Vec3::Zero()));
+  single.AddJoint(testing::Spherical("first", a, b, Vec3(0.5, 0, 0), Vec3(-0.5, 0, 0)));
+  single.SetGravity(Vec3(0, 0, -9.81));
+  const Model reference = std::move(single).Build();
+  State s_reference(reference);
+  s_reference.x = s.x;
+  Workspace ws(model), ws_reference(reference);
+  CalcForwardDynamics(model, s, &ws);
+  CalcForwardDynamics(reference, s_reference, &ws_reference);
+  EXPECT_LE((ws.xddot - ws_reference.xddot).lpNorm<Eigen::Infinity>(),
+            1e-12 * ws_reference.xddot.lpNorm<Eigen::Infinity>());
+  const double load = ws.mu.segment<3>(3).norm();
+  EXPECT_GT(load, 1.0);
+  EXPECT_LE(ws.mu.segment<3>(6).norm(), 1e-6 * load);
+  EXPECT_EQ(ws.redundant_rows().rows.size(), 3u);
 }
 
-// Two revolutes on the same pair of bodies: ten rows where five suffice.
-TEST(TangentKktSolver, NamesTwoRevolutesOnTheSamePair) {
+// Two revolutes on the same pair of bodies: ten rows where five suffice, the second joint's five
+// all redundant.
+TEST(TangentKktSolver, FindsTwoRevolutesOnTheSamePair) {
   const JointRegistry registry = JointRegistry::WithBuiltins();
   ModelBuilder builder;
   const BodyIndex a = builder.AddBody(Body("arm", 1.0, Vec3(0.3, 0, 0), Mat3::Identity()));
@@ -213,15 +236,10 @@ TEST(TangentKktSolver, NamesTwoRevolutesOnTheSamePair) {
   const Model model = std::move(builder).Build();
   State s(model);
   s.X(b).col(3) = Vec3(0.6, 0, 0);
-  Workspace ws(model);
-  try {
-    CalcForwardDynamics(model, s, &ws);
-    FAIL() << "expected a NumericalError";
-  } catch (const NumericalError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("joint 'elbow'"));
-    EXPECT_THAT(e.what(), HasSubstr("joint 'elbow_again'"));
-    EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("joint 'shoulder'")));
-    EXPECT_THAT(e.what(), HasSubstr("t = 0"));
+  const RedundantRows redundant = FindRedundantRows(model, s);
+  ASSERT_EQ(redundant.rows.size(), 5u);
+  for (const RedundantRows::Entry& e : redundant.rows) {
+    EXPECT_EQ(model.joint(e.joint).name(), "elbow_again");
   }
 }
 
@@ -279,15 +297,18 @@ TEST_P(SingularityVerdict, IsTheSameInEveryUnitSystem) {
   EXPECT_LE((ws.xddot.segment<3>(21) / units.length - ws_reference.xddot.segment<3>(21)).norm(),
             1e-9 * ws_reference.xddot.segment<3>(21).norm());
 
+  // The redundant elbow is found, whole, in every unit system, and the arm moves as without it.
   const Model redundant = ScaledArm(units.length, units.mass, true);
+  const State s_redundant = ScaledArmState(redundant, units.length);
+  const RedundantRows rows = FindRedundantRows(redundant, s_redundant);
+  ASSERT_EQ(rows.rows.size(), 5u);
+  for (const RedundantRows::Entry& e : rows.rows) {
+    EXPECT_EQ(redundant.joint(e.joint).name(), "elbow_again");
+  }
   Workspace ws_redundant(redundant);
-  EXPECT_THAT(
-      [&] {
-        CalcForwardDynamics(redundant, ScaledArmState(redundant, units.length), &ws_redundant);
-      },
-      ThrowsMessage<NumericalError>(AllOf(HasSubstr("joint 'elbow'"),
-                                          HasSubstr("joint 'elbow_again'"),
-                                          ::testing::Not(HasSubstr("joint 'shoulder'")))));
+  CalcForwardDynamics(redundant, s_redundant, &ws_redundant);
+  EXPECT_LE((ws_redundant.xddot - ws.xddot).lpNorm<Eigen::Infinity>(),
+            1e-9 * ws.xddot.lpNorm<Eigen::Infinity>());
 }
 
 // The augmented path (a zero principal moment) decides on its own equilibrated matrix: a needle
@@ -323,9 +344,9 @@ TEST_P(SingularityVerdict, OfTheAugmentedPathIsTheSameInEveryUnitSystem) {
 INSTANTIATE_TEST_SUITE_P(MetresAndKilograms, SingularityVerdict,
                          ::testing::Values(Units{1.0, 1.0}, Units{1e3, 1e-6}, Units{1e-3, 1e6}));
 
-// Beyond the size that is diagnosed densely, the owner of the failed pivot is named: a chain of
-// 1001 spherical joints (3003 rows) whose last joint is doubled.
-TEST(TangentKktSolver, NamesTheJointOfTheFailedPivotInALargeMatrix) {
+// Redundancy is found in a large model too (3006 rows, a sparse QR): a chain of 1001 spherical
+// joints whose last joint is doubled; the later one's three rows are the redundant ones.
+TEST(TangentKktSolver, FindsTheRedundantJointInALargeModel) {
   ModelBuilder builder;
   BodyIndex parent = kWorld;
   const int n = 1001;
@@ -342,15 +363,10 @@ TEST(TangentKktSolver, NamesTheJointOfTheFailedPivotInALargeMatrix) {
   ASSERT_GT(model.num_joint_rows(), 3000);
   State s(model);
   for (int i = 0; i < n; ++i) s.X(BodyIndex(i)).col(3) = Vec3(i, 0, 0);
-  Workspace ws(model);
-  try {
-    CalcForwardDynamics(model, s, &ws);
-    FAIL() << "expected a NumericalError";
-  } catch (const NumericalError& e) {
-    EXPECT_THAT(e.what(),
-                ::testing::AnyOf(HasSubstr("joint 'last'"), HasSubstr("joint 'duplicate'")));
-    EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("unknown")));
-    EXPECT_THAT(e.what(), HasSubstr("redundant"));
+  const RedundantRows redundant = FindRedundantRows(model, s);
+  ASSERT_EQ(redundant.rows.size(), 3u);
+  for (const RedundantRows::Entry& e : redundant.rows) {
+    EXPECT_EQ(model.joint(e.joint).name(), "duplicate");
   }
 }
 

@@ -11,6 +11,7 @@
 #include "orthodyn/solvers/cholmod_solver.h"
 #include "orthodyn/solvers/joint_blocks.h"
 #include "orthodyn/solvers/kkt_structure.h"
+#include "orthodyn/solvers/redundant_rows.h"
 #include "orthodyn/solvers/simplicial_cholesky.h"
 
 namespace orthodyn {
@@ -79,7 +80,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   const Eigen::VectorXd& compliant_weight() const { return compliant_weight_; }
   const Eigen::VectorXd& compliance() const { return compliance_; }
 
-  /// Evaluates the joint Jacobians at x (`inputs` bound to x) and factors S.
+  /// Evaluates the joint Jacobians at x (`inputs` bound to x) and factors S. The first call finds
+  /// the redundant joint rows (redundant_rows.h) and gives them their compliance from then on.
   /// @throws NumericalError at time t naming the joints or the body whose rows are dependent,
   ///   a body whose 6×6 tangent inertia cannot be factored, or CHOLMOD's failure status.
   void Factorize(const Eigen::VectorXd& x, const JointInputs& inputs, double t);
@@ -106,6 +108,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   Eigen::Map<const Eigen::MatrixXd> joint_jacobian(int j) const {
     return G_[static_cast<size_t>(j)];
   }
+  /// The redundant joint rows found at the first Factorize() (empty before it).
+  const RedundantRows& redundant_rows() const { return redundant_; }
   /// How the reduced system is solved, for reports.
   std::string method() const;
   int num_analyses() const { return cholmod_.num_analyses() + simplicial_.num_analyses(); }
@@ -160,6 +164,19 @@ class ORTHODYN_EXPORT TangentKktSolver {
   double last_relative_residual_ = 0.0;
   int last_refinement_steps_ = 0;
 
+  // Redundant rows: found at the first Factorize (redundant_), and the rows given the compliance
+  // (treated_), with the compliance of each row of the structure (0 for the others).
+  bool may_have_redundant_rows_ = false;
+  bool redundancy_checked_ = false;
+  RedundantRows redundant_, treated_;
+  Eigen::VectorXd redundant_row_;
+
+  // tangent_kkt_redundancy.cc
+  bool MayHaveRedundantRows() const;
+  RedundantRows DetectRedundantRows(double tolerance) const;
+  // tangent_kkt_solver.cc
+  void TreatAsRedundant(const RedundantRows& rows);
+  FactorStatus FillAndFactor();
   // tangent_kkt_solver.cc
   void CheckSolve(const FactorStatus& status) const;
   // tangent_kkt_diagnosis.cc: singularity and failures, named by element
