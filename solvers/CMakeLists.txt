@@ -14,6 +14,7 @@ orthodyn_add_room(solvers DEPENDS joints SOURCES
   src/integrator.cc
   src/kkt_structure.cc
   src/make_integrator.cc
+  src/manifold_projection.cc
   src/rattle.cc
   src/redundant_rows.cc
   src/tangent_kkt_augmented.cc

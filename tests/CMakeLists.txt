@@ -41,7 +41,8 @@ orthodyn_add_test(solvers_test SOURCES
   solvers/error_control_test.cc
   solvers/generalized_alpha_test.cc
   solvers/dopri5_test.cc
-  solvers/particle_test.cc)
+  solvers/particle_test.cc
+  solvers/initial_projection_test.cc)
 orthodyn_add_test(integration_test SOURCES
   integration/symmetric_top_test.cc
   integration/free_body_test.cc)

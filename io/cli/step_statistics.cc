@@ -17,6 +17,13 @@ void AppendStepStatistics(const IntegratorStats& stats, std::string* out) {
       stats.rejected_not_finite, stats.rejected_error);
   *out += fmt::format("integrator steps: {} (h from {:.3g} to {:.3g} s)\n", stats.steps,
                       stats.min_step, stats.max_step);
+  if (stats.initial_position_correction > 0.0 || stats.initial_velocity_correction > 0.0) {
+    *out += fmt::format(
+        "initial state projected onto the constraints: position correction {:.3g}, velocity "
+        "correction {:.3g} (max |Phi| {:.3g}, max |G xdot| {:.3g} before)\n",
+        stats.initial_position_correction, stats.initial_velocity_correction,
+        stats.initial_position_residual, stats.initial_velocity_residual);
+  }
 }
 
 }  // namespace orthodyn::cli

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "manifold_projection.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/solvers/forward_dynamics.h"
@@ -17,12 +18,6 @@ namespace orthodyn {
 namespace {
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
-// Round-off floor of an orthonormality row r_kᵀr_l − δ_kl: ε |G_i| |x| with |G_i| |x| ≤ 2.
-constexpr double kOrthonormalityFloor = 2.0 * kEpsilon;
-// The projection's stopping rule, RattleOptions' defaults: converged within 4 floors; within 64
-// (the bound on the evaluation error of a row's sum) once it has stopped falling.
-constexpr double kRoundoffFloors = 4.0;
-constexpr double kStagnationFloors = 64.0;
 
 // The controller (Hairer, Nørsett & Wanner I, II.4), with the constants of Integrator's
 // step-doubling one, so that both methods react alike: safety 0.9, the step grows at most ×4 and
@@ -115,12 +110,7 @@ void Dopri5::KeepFirstStageKey(const State& state, const Eigen::VectorXd* extra_
 
 void Dopri5::FillNotFinite(const Model& model, const Eigen::VectorXd& v, double t, const char* what,
                            StepFailure* failure) {
-  Eigen::Index first = 0;
-  while (first < v.size() && std::isfinite(v(first))) ++first;
-  failure->kind = StepFailure::Kind::kNotFinite;
-  failure->t = t;
-  failure->element = model.BodyLabel(BodyIndex(static_cast<int>(first / kBodyCoords)));
-  failure->what = fmt::format("{} not finite (first at {})", what, failure->element);
+  internal::FillNotFinite(model, v, t, what, failure);
 }
 
 bool Dopri5::EvaluateStage(int i, const Eigen::VectorXd* extra_force, double t_start,
@@ -156,91 +146,9 @@ bool Dopri5::EvaluateStage(int i, const Eigen::VectorXd* extra_force, double t_s
 
 bool Dopri5::Project(double t_start, StepFailure* failure, double* position_residual,
                      double* velocity_residual) {
-  const Model& model = this->model();
-  internal::SolverScratch& w = ws_.scratch();
-  auto factor = [&](const char* where) {
-    w.inputs.Bind(end_.x, nullptr, end_.t, &end_.reference_positions);
-    try {
-      w.kkt.Factorize(end_.x, w.inputs, end_.t);
-    } catch (const NumericalError& e) {
-      w.x_factored.setConstant(std::numeric_limits<double>::quiet_NaN());
-      failure->kind = StepFailure::Kind::kFactorization;
-      failure->t = t_start;
-      failure->element = e.element();
-      failure->what = fmt::format("the factorization {} failed: {}", where, e.what());
-      return false;
-    }
-    w.x_factored = end_.x;
-    return true;
-  };
-  // After the last stage the factor is at the end point already.
-  if (w.x_factored != end_.x && !factor("at the end of the step")) return false;
-
-  // Round-off floors of the joint rows (RattleOptions): ε (|G_i| |x| + max(1, max |x|)), with G
-  // at the unprojected end: the correction changes them only in their last digits.
-  w.kkt.MultiplyAbsJointJacobian(end_.x, w.phi_floor);
-  w.phi_floor = kEpsilon * (w.phi_floor.array() + std::max(1.0, MaxAbs(end_.x))).matrix();
-  // Simplified Newton with the matrix at the unprojected end, where the first correction is the
-  // full Newton step: the drift is of the size of the local error, so one or two corrections
-  // reach round-off.
-  int iterations = 0;
-  double in_floors = 0.0, one_ago = 0.0, two_ago = 0.0;
-  int worst_row = 0;
-  for (;;) {
-    w.inputs.Bind(end_.x, nullptr, end_.t, &end_.reference_positions);
-    CalcOrthonormalityResiduals(end_.x, w.phi_orth);
-    CalcJointResiduals(model, w.inputs, w.phi_joint);
-    two_ago = one_ago;
-    one_ago = in_floors;
-    in_floors = internal::ResidualInFloors(w.phi_orth, kOrthonormalityFloor, w.phi_joint,
-                                           w.phi_floor, &worst_row);
-    if (in_floors <= kRoundoffFloors) break;
-    if (iterations >= 2 && in_floors > 0.25 * two_ago && in_floors <= kStagnationFloors) break;
-    if (iterations >= options_.max_projection_iterations || !std::isfinite(in_floors)) {
-      const int n_orth = static_cast<int>(w.phi_orth.size());
-      failure->kind = StepFailure::Kind::kNewton;
-      failure->t = t_start;
-      failure->iterations = iterations;
-      failure->residual = std::max(MaxAbs(w.phi_orth), MaxAbs(w.phi_joint));
-      failure->element =
-          worst_row >= n_orth
-              ? model.RowGroupLabel(
-                    w.kkt.structure().row_joint[static_cast<size_t>(worst_row - n_orth)])
-              : fmt::format("body '{}' (orthonormality of R)",
-                            model.body(BodyIndex(worst_row / kOrthonormalityRows)).name());
-      failure->what = fmt::format(
-          "the projection onto the position constraints did not converge in {} iterations "
-          "(max |Φ| = {:.3g}; worst row at {}: {:.3g} times its round-off floor)",
-          iterations, failure->residual, failure->element, in_floors);
-      stats_.newton_iterations += iterations;
-      return false;
-    }
-    // [M Gᵀ; G 0] [Δx; −λ] = [0; −Φ]: the correction of least M-norm.
-    w.rhs.setZero();
-    w.s_orth = -w.phi_orth;
-    w.s_joint = -w.phi_joint;
-    w.kkt.Solve(w.rhs, w.s_orth, w.s_joint, &w.du, &ws_.mu);
-    end_.x += w.du;
-    ++iterations;
-  }
-  stats_.newton_iterations += iterations;
-  *position_residual = std::max(MaxAbs(w.phi_orth), MaxAbs(w.phi_joint));
-
-  // Velocities: [M Gᵀ; G 0] [ẋ'; −λ] = [M ẋ; 0], with G at the projected positions.
-  if (iterations > 0 && !factor("of the projected positions")) return false;
-  MultiplyMassMatrix(model, end_.xdot, w.rhs);
-  w.s_orth.setZero();
-  w.s_joint.setZero();
-  w.kkt.Solve(w.rhs, w.s_orth, w.s_joint, &w.u, &ws_.mu);
-  if (!w.u.allFinite()) {
-    FillNotFinite(model, w.u, t_start, "the projected velocities at the end of the step are",
-                  failure);
-    return false;
-  }
-  end_.xdot = w.u;
-  w.kkt.MultiplyJointJacobian(end_.xdot, w.phi_joint);
-  *velocity_residual = std::max(MaxAbs(w.phi_joint), OrthonormalityVelocityResidual(end_));
-  return true;
+  return internal::ProjectOntoConstraints(model(), &end_, &ws_, options_.max_projection_iterations,
+                                          t_start, failure, position_residual, velocity_residual,
+                                          &stats_.newton_iterations);
 }
 
 Dopri5::Outcome Dopri5::Attempt(State* state, double h, const Eigen::VectorXd* extra_force,

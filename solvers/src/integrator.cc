@@ -7,10 +7,15 @@
 #include <stdexcept>
 
 #include "check_sizes.h"
+#include "manifold_projection.h"
 #include "orthodyn/core/error.h"
 #include "orthodyn/core/invariants.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
+#include "orthodyn/solvers/joint_inputs.h"
+#include "orthodyn/solvers/workspace.h"
+#include "solver_scratch.h"
+#include "step_residuals.h"
 
 namespace orthodyn {
 namespace {
@@ -56,7 +61,8 @@ void Integrator::RecordStep(const State& state, double position_residual, double
   }
 }
 
-void Integrator::CheckStep(const State& state, double h, const Eigen::VectorXd* extra_force) {
+void Integrator::CheckStep(State* state_in, double h, const Eigen::VectorXd* extra_force) {
+  const State& state = *state_in;
   internal::CheckStateSizes(*model_, state, step_caller());
   internal::CheckExtraForceSize(*model_, extra_force, step_caller());
   if (!(h > 0.0) || !std::isfinite(h)) {
@@ -64,10 +70,61 @@ void Integrator::CheckStep(const State& state, double h, const Eigen::VectorXd* 
         fmt::format("{}: step size must be positive and finite, got {}", step_caller(), h));
   }
   if (!started_) {
+    if (options_.project_initial_state) ProjectInitialState(state_in);
     CheckState(*model_, state);
     BeginRun(state);
     started_ = true;
   }
+}
+
+void Integrator::ProjectInitialState(State* state) {
+  const Model& model = *model_;
+  if (!state->x.allFinite() || !state->xdot.allFinite()) return;  // CheckState names the body
+  for (int b = 0; b < model.num_bodies(); ++b) {
+    // A reflection stays one under the orthonormality rows: CheckState refuses it.
+    if (!(state->R(BodyIndex(b)).determinant() > 0.0)) return;
+  }
+  Workspace ws(model);
+  internal::SolverScratch& w = ws.scratch();
+  w.inputs.Bind(state->x, nullptr, state->t, &state->reference_positions);
+  CalcOrthonormalityResiduals(state->x, w.phi_orth);
+  CalcJointResiduals(model, w.inputs, w.phi_joint);
+  const double position_residual =
+      std::max(internal::MaxAbs(w.phi_orth), internal::MaxAbs(w.phi_joint));
+  // The velocity residual needs G at x: one factorization, which the projection reuses. A state
+  // that cannot be factored is left to the first step, which reports it as a failed step.
+  try {
+    w.kkt.Factorize(state->x, w.inputs, state->t);
+  } catch (const NumericalError&) {
+    return;
+  }
+  w.x_factored = state->x;
+  w.kkt.MultiplyJointJacobian(state->xdot, w.phi_joint);
+  const double velocity_residual =
+      std::max(internal::MaxAbs(w.phi_joint), internal::OrthonormalityVelocityResidual(*state));
+  const double x_size = std::max(1.0, internal::MaxAbs(state->x));
+  const double v_size = std::max(1.0, internal::MaxAbs(state->xdot));
+  if (position_residual <= kInitialProjectionThreshold * x_size &&
+      velocity_residual <= kInitialProjectionThreshold * v_size) {
+    return;
+  }
+  State projected = *state;
+  StepFailure failure;
+  double residual_after = 0.0, velocity_after = 0.0;
+  if (!internal::ProjectOntoConstraints(
+          model, &projected, &ws, options_.max_initial_projection_iterations, state->t, &failure,
+          &residual_after, &velocity_after, &stats_.newton_iterations, "of the initial state")) {
+    throw StateError(fmt::format(
+        "{}: t = {:.6g}: the initial state is off the constraints (max |Φ| = {:.3g}, max |G ẋ| = "
+        "{:.3g}) and could not be projected onto them: {}",
+        step_caller(), state->t, position_residual, velocity_residual, failure.what));
+  }
+  stats_.initial_position_residual = position_residual;
+  stats_.initial_velocity_residual = velocity_residual;
+  stats_.initial_position_correction = internal::MaxAbs(projected.x - state->x);
+  stats_.initial_velocity_correction = internal::MaxAbs(projected.xdot - state->xdot);
+  UpdateReferencePositions(model, &projected);
+  *state = std::move(projected);
 }
 
 double Integrator::ErrorInTolerances(const Eigen::VectorXd& error_x,
@@ -120,7 +177,7 @@ void Integrator::ThrowBelowMinimum(const StepFailure& failure, double h, double 
 }
 
 void Integrator::Step(State* state, double h, const Eigen::VectorXd* extra_force) {
-  CheckStep(*state, h, extra_force);
+  CheckStep(state, h, extra_force);
   const double h_min = options_.h_min > 0.0
                            ? options_.h_min
                            : std::ldexp(h, -std::max(0, options_.max_step_halvings));
@@ -144,7 +201,7 @@ void Integrator::StepWithHalvings(State* state, double h, const Eigen::VectorXd*
 }
 
 void Integrator::Advance(State* state, double t_end, double h, const Eigen::VectorXd* extra_force) {
-  CheckStep(*state, h, extra_force);
+  CheckStep(state, h, extra_force);
   if (!(t_end >= state->t)) {
     throw std::invalid_argument(fmt::format("{}: Advance() to t = {} from t = {}: t_end is behind",
                                             label(), t_end, state->t));

@@ -150,6 +150,26 @@ TEST(CliSceneDynamics, AndrewsStartsWithThePublishedAccelerations) {
   for (int k = 2; k < 7; ++k) EXPECT_NEAR(qdd[static_cast<size_t>(k)], 0.0, 1e-9 * beta) << k;
 }
 
+// Issue 12: a four-bar whose loop is 1 mm apart at t = 0 runs, its initial state projected onto
+// the constraints (the correction reported is about the gap: the least M-norm correction moves
+// the light ends more than the whole), and the closing revolute's 3 repeated rows are named once.
+TEST(CliSceneSimulate, AnInitialStateOffTheManifoldIsProjectedAndReported) {
+  const Result r =
+      RunCli({"simulate", ORTHODYN_CLI_TEST_DIR "/../../examples/scenes/off-manifold-four-bar.xml",
+              "--duration", "0.1"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out,
+              HasSubstr("initial state projected onto the constraints: position correction"));
+  EXPECT_THAT(r.out, HasSubstr("(max |Phi| 0.001,"));
+  EXPECT_THAT(r.out, HasSubstr("redundant rows: 3 redundant constraint rows (of 20 joint rows) in "
+                               "1 joint"));
+  EXPECT_THAT(r.out, HasSubstr("joint 'close0' (revolute) rows 2, 3, 4, closing the loop c1 - "
+                               "world - c0 - k0"));
+  const size_t at = r.out.find("max position residual: ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_LT(std::strtod(r.out.c_str() + at + 23, nullptr), 1e-12);
+}
+
 TEST(CliSceneSimulate, TheExampleSceneRuns) {
   const Result r = RunCli({"simulate", ORTHODYN_CLI_TEST_DIR "/../../examples/scenes/pendulum.xml",
                            "--duration", "0.1"});

@@ -32,7 +32,21 @@ struct IntegratorOptions {
   /// Step(): a rejected step is retried as two halves, at most this many times over (when h_min
   /// does not stop it earlier).
   int max_step_halvings = 6;
+  /// The first step of a run projects a state off the constraint manifold (a joint apart, a
+  /// rotation not quite orthonormal, a velocity that breaks a joint) onto the position and then
+  /// the velocity constraints, each correction the least in the mass metric; the sizes of the
+  /// corrections are in IntegratorStats. A state on the manifold to kInitialProjectionThreshold is
+  /// left as it is. Off: such a state is refused (StateError) or corrected by the first step.
+  bool project_initial_state = true;
+  /// Newton corrections the initial projection may take (it starts from 1 mm, not from a step's
+  /// round-off).
+  int max_initial_projection_iterations = 30;
 };
+
+/// A state whose largest constraint residual (|Φ| of the joint and orthonormality rows, |G ẋ| of
+/// their velocities) is above this, relative to max(1, |x|) and max(1, |ẋ|), is projected at the
+/// start of a run; below it the first step's own Newton corrects it.
+inline constexpr double kInitialProjectionThreshold = 1e-10;
 
 /// Why one attempt at a step was rejected; the state is then the one the attempt started from.
 struct StepFailure {
@@ -136,7 +150,8 @@ class ORTHODYN_EXPORT Integrator {
   IntegratorStats stats_;
 
  private:
-  void CheckStep(const State& state, double h, const Eigen::VectorXd* extra_force);
+  void CheckStep(State* state, double h, const Eigen::VectorXd* extra_force);
+  void ProjectInitialState(State* state);
   void StepWithHalvings(State* state, double h, const Eigen::VectorXd* extra_force, double h_min);
 
   const Model* model_;

@@ -26,6 +26,13 @@ struct IntegratorStats {
   bool energy_defined = false;         ///< false when a force element is not conservative
   double initial_energy = 0.0;
   double max_energy_error = 0.0;  ///< largest |E − E₀| over the steps
+  /// The projection of an initial state off the constraint manifold (IntegratorOptions::
+  /// project_initial_state): the largest change of a position coordinate (m, or of an entry of
+  /// R) and of a velocity coordinate, and the residuals before it; all 0 when none was needed.
+  double initial_position_correction = 0.0;
+  double initial_velocity_correction = 0.0;
+  double initial_position_residual = 0.0;
+  double initial_velocity_residual = 0.0;
 };
 
 }  // namespace orthodyn
