@@ -23,4 +23,9 @@
   </state>
   <integrator name="rattle" h="1e-3"/>
   <duration value="2"/>
+  <reference kind="self" times="1 2"
+             source="Self-reference: this scene run by dopri5 at rtol 1e-12, atol 1e-14 (not an independent solution)"
+             measure="The largest difference of any body coordinate (R entries, positions in m) from the self-reference at t = 1 and 2 s.">
+    <self name="dopri5" h="1e-4" rtol="1e-12" atol="1e-14"/>
+  </reference>
 </scene>

@@ -71,6 +71,8 @@ double ErrorOf(const Scene& scene, const SceneIntegrator& setting) {
   return error;
 }
 
+// Every example scene loads on its constraints (but those named off-manifold-*, which are off on
+// purpose), and the benchmark scenes have their references.
 TEST(BenchmarkScenes, EveryExampleLoadsOnItsConstraintsWithAReference) {
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(ORTHODYN_EXAMPLE_SCENES)) {
@@ -92,6 +94,11 @@ TEST(BenchmarkScenes, EveryExampleLoadsOnItsConstraintsWithAReference) {
     // typed coordinates (Andrews' 30 digits): a few ε of each coordinate's scale.
     const double x_scale = std::max(1.0, scene.state.x.cwiseAbs().maxCoeff());
     const double xdot_scale = std::max(1.0, scene.state.xdot.cwiseAbs().maxCoeff());
+    if (entry.path().filename().string().rfind("off-manifold", 0) == 0) {
+      // off the manifold on purpose, for the projection at the first step
+      EXPECT_GT(r.position, 1e-4) << entry.path();
+      continue;
+    }
     EXPECT_LE(r.position, 16 * kEpsilon * x_scale) << entry.path();
     EXPECT_LE(r.velocity, 16 * kEpsilon * xdot_scale) << entry.path();
     std::printf("%s: |Phi| = %.2g, |G xdot| = %.2g\n", entry.path().filename().c_str(), r.position,
@@ -202,6 +209,41 @@ TEST(BenchmarkScenes, IftommA02MovesAlikeOnBothSolverPaths) {
     EXPECT_LE((B0_axial - B0_rods).norm(), 1e-9) << "t = " << t;
     EXPECT_LE(testing::ConstraintResiduals(rods.model, b).position, 1e-9) << "t = " << t;
   }
+}
+
+// Issue 12: Bricard's mechanism (IFToMM A04) has one of its 30 joint rows redundant at every
+// configuration; it is found at set-up, in the loop-closing joint, and the mechanism moves with
+// its one degree of freedom on the manifold: RATTLE at 1 ms over 5 s (one period and more) keeps
+// every residual at round-off (<= 1e-9 asked), the energy within its O(h^2) error, and the
+// symmetry of the orthogonal linkage (q_j0 = q_j2 from the symmetric start at rest) to 1e-9.
+TEST(BenchmarkScenes, BricardMovesOnTheManifoldWithItsRedundantRowNamedOnce) {
+  const Scene scene = LoadExample("bricard.xml");
+  const RedundantRows redundant = FindRedundantRows(scene.model, scene.state);
+  ASSERT_EQ(redundant.rows.size(), 1u);
+  EXPECT_EQ(scene.model.joint(redundant.rows[0].joint).name(), "j5");
+  EXPECT_EQ(redundant.Describe(scene.model).find("joint 'j5'"),
+            redundant.Describe(scene.model).rfind("joint 'j5'"));
+  State state = scene.state;
+  const std::unique_ptr<Integrator> rattle =
+      MakeSceneIntegrator(scene.model, Setting("rattle", 1e-3), /*track_energy=*/true);
+  const JointSpace space(scene.model);
+  Eigen::VectorXd q;
+  double largest_q0 = 0.0, worst_symmetry = 0.0;
+  for (int n = 0; n < 5000; ++n) {
+    rattle->Step(&state, 1e-3);
+    space.GetPositions(state, &q);
+    largest_q0 = std::max(largest_q0, std::abs(q(0)));
+    worst_symmetry = std::max(worst_symmetry, std::abs(q(0) - q(2)));
+  }
+  const IntegratorStats& stats = rattle->stats();
+  EXPECT_EQ(stats.rejected_steps, 0);
+  EXPECT_LE(stats.max_position_residual, 1e-9);
+  EXPECT_LE(stats.max_velocity_residual, 1e-9);
+  ASSERT_TRUE(stats.energy_defined);
+  // |E0| = 29.4 J; RATTLE's energy error is O(h^2) times the motion's scale (measured 3.9e-6 J)
+  EXPECT_LE(stats.max_energy_error, 1e-4);
+  EXPECT_GT(largest_q0, 2.5) << "the mechanism locked instead of moving";
+  EXPECT_LE(worst_symmetry, 1e-9);
 }
 
 // log2 of successive error ratios for h, h/2, h/4, ...
