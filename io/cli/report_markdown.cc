@@ -14,20 +14,6 @@
 namespace orthodyn::cli {
 namespace {
 
-const char* KindName(SceneReferenceKind kind) {
-  switch (kind) {
-    case SceneReferenceKind::kExact:
-      return "exact";
-    case SceneReferenceKind::kPublished:
-      return "published";
-    case SceneReferenceKind::kSelf:
-      return "self (the scene at a much tighter setting)";
-    case SceneReferenceKind::kNone:
-      break;
-  }
-  return "none";
-}
-
 std::string SelfSetting(const SceneIntegrator& self) {
   return self.options.rtol > 0.0 ? fmt::format("{} rtol={:g} atol={:g}", self.name,
                                                self.options.rtol, self.options.atol)
@@ -48,7 +34,7 @@ std::string ReportMarkdownSection(const SceneReport& report) {
   const SceneReference& ref = scene.reference;
   std::string s = fmt::format("## {}\n\n", report.key);
   s += fmt::format("- scene file: `{}`\n", report.file);
-  s += fmt::format("- reference: {}\n", KindName(ref.kind));
+  s += fmt::format("- reference: {}\n", SceneReferenceKindName(ref.kind));
   s += fmt::format("- source: {}\n", ref.source);
   s += fmt::format("- error measure: {}\n", ref.measure);
   std::string times;

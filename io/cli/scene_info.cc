@@ -23,20 +23,6 @@ std::string BodyName(const Model& model, BodyIndex b) {
   return b == kWorld ? "world" : model.body(b).name();
 }
 
-std::string ReferenceKind(SceneReferenceKind kind) {
-  switch (kind) {
-    case SceneReferenceKind::kExact:
-      return "exact";
-    case SceneReferenceKind::kPublished:
-      return "published";
-    case SceneReferenceKind::kSelf:
-      return "self (a much tighter run of the scene itself)";
-    case SceneReferenceKind::kNone:
-      break;
-  }
-  return "none";
-}
-
 }  // namespace
 
 int RunSceneInfo(const InfoArguments& args) {
@@ -143,7 +129,7 @@ int RunSceneInfo(const InfoArguments& args) {
   }
   line(settings);
   line(fmt::format("duration: {:g} s", scene.duration));
-  std::string reference = "reference: " + ReferenceKind(scene.reference.kind);
+  std::string reference = std::string("reference: ") + SceneReferenceKindName(scene.reference.kind);
   if (!scene.reference.source.empty()) reference += " — " + OneLine(scene.reference.source);
   line(reference);
   line(fmt::format("warnings: {}", scene.warnings.size()));

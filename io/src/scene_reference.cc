@@ -241,3 +241,21 @@ void ReadReference(const SceneDocument& doc, Scene* scene) {
 }
 
 }  // namespace orthodyn::internal
+
+namespace orthodyn {
+
+const char* SceneReferenceKindName(SceneReferenceKind kind) {
+  switch (kind) {
+    case SceneReferenceKind::kExact:
+      return "exact";
+    case SceneReferenceKind::kPublished:
+      return "published";
+    case SceneReferenceKind::kSelf:
+      return "self (the scene at a much tighter setting)";
+    case SceneReferenceKind::kNone:
+      break;
+  }
+  return "none";
+}
+
+}  // namespace orthodyn

@@ -51,6 +51,9 @@ enum class SceneReferenceKind {
   kSelf,       ///< the scene itself at a much tighter setting (SceneReference::self)
 };
 
+/// "exact", "published", "self (the scene at a much tighter setting)" or "none", for reports.
+ORTHODYN_EXPORT const char* SceneReferenceKindName(SceneReferenceKind kind);
+
 /// The closed forms a scene can name (`solution="..."`), each evaluated from the scene's body and
 /// initial state at t = 0, and what its error is:
 enum class ExactSolution {
