@@ -17,8 +17,6 @@
 namespace orthodyn {
 namespace {
 
-constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
-
 // The controller (Hairer, Nørsett & Wanner I, II.4), with the constants of Integrator's
 // step-doubling one, so that both methods react alike: safety 0.9, the step grows at most ×4 and
 // shrinks at most ×5 per step, and not at all right after a rejection.
