@@ -34,8 +34,8 @@
 
 /// The version of the C++ interface between orthodyn and its joint plugins. Bumped whenever
 /// Joint's or ForceElement's virtual table (a virtual function added, removed, reordered or
-/// re-typed), the layout of JointInput, JointSpec or ForceElementSpec changes — anything that makes a plugin compiled against
-/// the old headers misbehave against the new library. Starts at 1.
+/// re-typed), the layout of JointInput, JointSpec or ForceElementSpec changes — anything that makes
+/// a plugin compiled against the old headers misbehave against the new library. Starts at 1.
 #define ORTHODYN_PLUGIN_ABI_VERSION 2
 
 /// The name of the one symbol a plugin exports (for dlsym and messages).
