@@ -70,4 +70,16 @@ inline void AddBlockTimes(const double* B, std::ptrdiff_t stride, int m, const d
   }
 }
 
+/// out[0 .. K) += Bᵀ w for the column-major m × K block B.
+template <int M, int K>
+inline void AddTransposedBlockTimes(const double* B, int m, const double* w, double* out) {
+  const int rows = M == Eigen::Dynamic ? m : M;
+  for (int k = 0; k < K; ++k) {
+    const double* column = B + static_cast<std::ptrdiff_t>(rows) * k;
+    double sum = 0.0;
+    for (int r = 0; r < rows; ++r) sum += column[r] * w[r];
+    out[k] += sum;
+  }
+}
+
 }  // namespace orthodyn::internal

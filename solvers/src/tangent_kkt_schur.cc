@@ -142,13 +142,13 @@ FactorStatus TangentKktSolver::FillSchur() {
 
 // ν = M₆⁻¹ (ρ + Aᵀ μ) with S μ = σ − A M₆⁻¹ ρ, i.e. μ = D Ŝ⁻¹ D (σ − A M₆⁻¹ ρ). On entry nu_
 // holds ρ; on exit ν.
-void TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
+void TangentKktSolver::SolveSchurOnce(const Eigen::VectorXd& sigma, Eigen::VectorXd* mu) {
   const Model& model = *model_;
   for (int b = 0; b < model.num_bodies(); ++b) {
     M6_llt_[static_cast<size_t>(b)].solveInPlace(nu_[static_cast<size_t>(b)]);
   }
   if (structure_->num_rows == 0) return;
-  mu_rhs_ = sigma_;
+  mu_rhs_ = sigma;
   for (int j = 0; j < structure_->num_groups; ++j) {
     const GroupLayout& group = groups_[static_cast<size_t>(j)];
     const double* A_j = A_[static_cast<size_t>(j)].data();
@@ -175,6 +175,101 @@ void TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
                                     mu->data() + group.offset, nu_[static_cast<size_t>(b)].data());
                               });
   }
+}
+
+// The residual of the unformed tangent system at (ν, μ) = (nu_, mu):
+//   ρ − (M₆ ν − Aᵀ μ) per body into nu_residual_, and σ − (A ν + C μ) per row into
+//   sigma_residual_, C the compliance each row has on the diagonal of S (compliant and redundant
+//   rows).
+void TangentKktSolver::SchurResidual(const Eigen::VectorXd& mu) {
+  const Model& model = *model_;
+  for (int b = 0; b < model.num_bodies(); ++b) {
+    const auto ib = static_cast<size_t>(b);
+    nu_residual_[ib] = rho_[ib] - M6_[ib] * nu_[ib];
+  }
+  sigma_residual_ = sigma_;
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const GroupLayout& group = groups_[static_cast<size_t>(j)];
+    const double* A_j = A_[static_cast<size_t>(j)].data();
+    const double* mu_j = mu.data() + group.offset;
+    internal::ForEachBodySlot(
+        group.rows, slot_body_.data() + group.first_slot, group.num_slots,
+        [&](auto fixed_rows, int k, int b) {
+          constexpr int kRows = decltype(fixed_rows)::value;
+          const double* block = A_j + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k;
+          internal::SubtractBlockTimes<kRows, kTangentDim>(
+              block, group.rows, nu_[static_cast<size_t>(b)].data(),
+              sigma_residual_.data() + group.offset);
+          internal::AddTransposedBlockTimes<kRows, kTangentDim>(
+              block, group.rows, mu_j, nu_residual_[static_cast<size_t>(b)].data());
+        });
+  }
+  const int n_joint = structure_->num_joint_rows;
+  for (int c = n_joint; c < structure_->num_rows; ++c) {
+    sigma_residual_(c) -= compliance_(c - n_joint) * mu(c);
+  }
+  // added to Ŝ = D S D, so D⁻² of it on S
+  for (const RedundantRows::Entry& e : treated_.rows) {
+    sigma_residual_(e.row) -= redundant_row_(e.row) / (scale_(e.row) * scale_(e.row)) * mu(e.row);
+  }
+}
+
+// Forming S squares the conditioning of the joint rows: Ŝ's entries carry round-off of order ε,
+// so where its smallest pivot p is small the Schur solution keeps only about −log₁₀(ε / p) digits
+// along the nearly dependent rows, where the unformed system [M₆, −Aᵀ; A, C] still determines
+// them to about ε / √p. Refinement with that system's residual and Ŝ's factor recovers them, each
+// step gaining about −log₁₀(ε / p) digits. Near a singular configuration of a model with loops the
+// first correction is the measure of how ill-conditioned the solve is along this right-hand side
+// (A02's artificially small pivots of its compliant redundant rows never show in it), and above
+// kPassageCorrection of the solution the passage solver takes the configuration
+// (tangent_kkt_solver.h).
+bool TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
+  if (!refine_schur_) {
+    SolveSchurOnce(sigma_, mu);
+    last_refinement_steps_ = 0;
+    return true;
+  }
+  const Model& model = *model_;
+  const int nb = model.num_bodies();
+  rho_ = nu_;
+  SolveSchurOnce(sigma_, mu);
+  double last_correction = std::numeric_limits<double>::infinity();
+  int steps = 0;
+  for (; steps < kMaxSchurRefinementSteps; ++steps) {
+    SchurResidual(*mu);
+    nu_solution_.swap(nu_);
+    nu_ = nu_residual_;
+    SolveSchurOnce(sigma_residual_, &mu_correction_);
+    double correction = 0.0, size = 0.0;
+    for (int b = 0; b < nb; ++b) {
+      const auto ib = static_cast<size_t>(b);
+      correction = std::max(correction, nu_[ib].cwiseAbs().maxCoeff());
+      size = std::max(size, nu_solution_[ib].cwiseAbs().maxCoeff());
+    }
+    if (steps == 0 && passage_ != nullptr && correction > kPassageCorrection * size) {
+      nu_.swap(nu_solution_);  // the unrefined solution, should the passage solver fail
+      last_refinement_steps_ = 0;
+      return false;
+    }
+    // a correction that does not shrink is round-off: the solution is as good as it gets
+    if (correction > 0.5 * last_correction) {
+      nu_.swap(nu_solution_);
+      break;
+    }
+    for (int b = 0; b < nb; ++b) {
+      const auto ib = static_cast<size_t>(b);
+      nu_solution_[ib] += nu_[ib];
+    }
+    nu_.swap(nu_solution_);
+    mu->head(structure_->num_rows) += mu_correction_;
+    last_correction = correction;
+    if (correction <= 4.0 * std::numeric_limits<double>::epsilon() * size) {
+      ++steps;
+      break;
+    }
+  }
+  last_refinement_steps_ = steps;
+  return true;
 }
 
 }  // namespace orthodyn

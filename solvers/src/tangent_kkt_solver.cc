@@ -174,6 +174,11 @@ TangentKktSolver::TangentKktSolver(const Model& model,
     } else {
       cholmod_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index, ordering);
     }
+    rho_.assign(static_cast<size_t>(nb), Vec6::Zero());
+    nu_solution_ = rho_;
+    nu_residual_ = rho_;
+    sigma_residual_.setZero(structure_->num_rows);
+    mu_correction_.setZero(structure_->num_rows);
     // Equilibration reads S's diagonal at the first entry of each column (rows sorted, lower).
     for (int c = 0; c < structure_->num_rows; ++c) {
       ORTHODYN_DEMAND(
@@ -291,12 +296,14 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
   }
   on_passage_ = false;
   const FactorStatus status = FillAndFactor();
+  refine_schur_ = !structure_->use_augmented && status.ok &&
+                  (passage_ != nullptr || smallest_schur_pivot_ < kRefinedSchurPivot);
   // a rank that drops at an instant, not a row whose Jacobian vanishes (refused as before)
   if (passage_ != nullptr && schur_filled_ &&
       ((!status.ok && status.singular) ||
        (status.ok && smallest_schur_pivot_ < kIllConditionedSchurPivot))) {
     try {
-      passage_->Factorize(x, inputs, t);
+      passage_->FactorizeAsPassage(*this);
       on_passage_ = true;
       return;
     } catch (const NumericalError&) {
@@ -304,6 +311,17 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
     }
   }
   if (!status.ok) ThrowSingular(status, t);
+}
+
+void TangentKktSolver::FactorizeAsPassage(const TangentKktSolver& primary) {
+  R_ = primary.R_;
+  Q_ = primary.Q_;
+  M6_ = primary.M6_;
+  G_ = primary.G_;
+  A_ = primary.A_;
+  t_ = primary.t_;
+  const FactorStatus status = FillAndFactor();
+  if (!status.ok) ThrowSingular(status, t_);
 }
 
 FactorStatus TangentKktSolver::FillAndFactor() {
@@ -381,8 +399,19 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
 
   if (structure_->use_augmented) {
     SolveAugmented(mu);
-  } else {
-    SolveSchur(mu);
+  } else if (!SolveSchur(mu)) {
+    bool factored = false;
+    try {
+      passage_->FactorizeAsPassage(*this);
+      factored = true;
+    } catch (const NumericalError&) {
+      // singular on the augmented path too: the Schur solution stands
+    }
+    if (factored) {
+      on_passage_ = true;
+      passage_->Solve(r, s_orth, s_joint, u, mu);
+      return;
+    }
   }
 
   for (int b = 0; b < nb; ++b) {

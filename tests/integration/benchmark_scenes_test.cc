@@ -36,6 +36,19 @@ namespace orthodyn {
 namespace {
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+
+// The longest runs are shortened under the address sanitizer, which makes them ten times slower.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kUnderAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kUnderAddressSanitizer = true;
+#else
+constexpr bool kUnderAddressSanitizer = false;
+#endif
+#else
+constexpr bool kUnderAddressSanitizer = false;
+#endif
 constexpr double kPi = 3.14159265358979323846;
 
 const char* const kBenchmarks[] = {"symmetric-top.xml",   "torque-free-body.xml", "iftomm-a01.xml",
@@ -163,22 +176,43 @@ TEST(BenchmarkScenes, IftommA02MeetsThePublishedPoints) {
   EXPECT_LE(ErrorOf(scene, Setting("dopri5", 1e-3, 1e-8, 1e-9)), 1e-3);
 }
 
+// The top of A02's first crank, B0.
+Vec3 A02Top(const State& state) {
+  return state.R(BodyIndex(0)) * Vec3(0.0, 1.0, 0.0) + state.a(BodyIndex(0));
+}
+
+// The published B0 at t = 1, 5, 10, 20 (iftomm-a02-n40.xml's <reference>, 6 digits).
+struct A02Point {
+  double t;
+  Vec3 B0;
+};
+const A02Point kA02Published[] = {{1.0, Vec3(-1.15357e-1, -9.93324e-1, 0.0)},
+                                  {5.0, Vec3(-5.40191e-1, -8.41543e-1, 0.0)},
+                                  {10.0, Vec3(1.80513e-1, 9.83573e-1, 0.0)},
+                                  {20.0, Vec3(4.10902e-1, 9.11679e-1, 0.0)}};
+
+std::string ReadExample(const std::string& name) {
+  const std::filesystem::path file = std::filesystem::path(ORTHODYN_EXAMPLE_SCENES) / name;
+  std::string text;
+  std::FILE* in = std::fopen(file.string().c_str(), "rb");
+  if (in == nullptr) throw std::runtime_error("cannot open " + file.string());
+  char buffer[4096];
+  for (size_t n; (n = std::fread(buffer, 1, sizeof(buffer), in)) > 0;) text.append(buffer, n);
+  std::fclose(in);
+  return text;
+}
+
 // Issue 12: whether a model runs does not depend on its solver path. With thin rods (no axial
 // inertia: the augmented path) and with the axial inertia 1e-4 (the Schur path) A02 moves alike,
-// since the axial inertia does no work in plane motion: over 5 s and its first horizontal
-// passages (the first at t = 0.7216), dopri5 at rtol 1e-8 gives the same B0 on both to 1e-9 (the
-// two factorizations differ in round-off only).
+// since the axial inertia does no work in plane motion: both find the same 120 redundant rows,
+// ẍ(0) agrees to round-off, and over the 20 s and all its horizontal passages (dopri5 at the
+// scene's rtol 1e-8) B0 agrees at the published points to 1e-9, or where the mechanism itself
+// magnifies round-off beyond that (between passages a perturbation grows about 25× per second,
+// and each passage multiplies it by about 500), to within the spread that one rounding causes:
+// the thin-rod run again from its initial velocity scaled by 1 + 1e-15 (a few units in the last
+// place) measures it, and the two paths may differ by at most 4× that.
 TEST(BenchmarkScenes, IftommA02MovesAlikeOnBothSolverPaths) {
-  const std::filesystem::path file =
-      std::filesystem::path(ORTHODYN_EXAMPLE_SCENES) / "iftomm-a02-n40.xml";
-  std::string text;
-  {
-    std::FILE* in = std::fopen(file.string().c_str(), "rb");
-    ASSERT_NE(in, nullptr);
-    char buffer[4096];
-    for (size_t n; (n = std::fread(buffer, 1, sizeof(buffer), in)) > 0;) text.append(buffer, n);
-    std::fclose(in);
-  }
+  const std::string text = ReadExample("iftomm-a02-n40.xml");
   std::string thin = text;
   for (size_t at = thin.find("iyy=\"1e-4\""); at != std::string::npos;
        at = thin.find("iyy=\"1e-4\"", at)) {
@@ -199,25 +233,41 @@ TEST(BenchmarkScenes, IftommA02MovesAlikeOnBothSolverPaths) {
             1e-12 * ws_axial.xddot.lpNorm<Eigen::Infinity>());
 
   const SceneIntegrator setting = Setting("dopri5", 1e-3, 1e-8, 1e-9);
-  State a = axial.state, b = rods.state;
+  State a = axial.state, b = rods.state, c = rods.state;
+  c.xdot *= 1.0 + 1e-15;  // G ẋ = 0 still holds: a uniform scale of a consistent velocity
   const std::unique_ptr<Integrator> on_axial = MakeSceneIntegrator(axial.model, setting);
   const std::unique_ptr<Integrator> on_rods = MakeSceneIntegrator(rods.model, setting);
-  const Vec3 top(0.0, 1.0, 0.0);
-  for (const double t : {0.7, 1.0, 5.0}) {
-    on_axial->Advance(&a, t, setting.h);
-    on_rods->Advance(&b, t, setting.h);
-    const Vec3 B0_axial = a.R(BodyIndex(0)) * top + a.a(BodyIndex(0));
-    const Vec3 B0_rods = b.R(BodyIndex(0)) * top + b.a(BodyIndex(0));
-    EXPECT_LE((B0_axial - B0_rods).norm(), 1e-9) << "t = " << t;
-    EXPECT_LE(testing::ConstraintResiduals(rods.model, b).position, 1e-9) << "t = " << t;
+  const std::unique_ptr<Integrator> on_rods_again = MakeSceneIntegrator(rods.model, setting);
+  const double cpu0 = ProcessCpuSeconds();
+  const double t_end = kUnderAddressSanitizer ? 5.0 : 20.0;
+  if (kUnderAddressSanitizer) {
+    std::printf("note: to t = 5 only, not 20: this build has the address sanitizer\n");
   }
+  for (const A02Point& point : kA02Published) {
+    if (point.t > t_end) break;
+    on_axial->Advance(&a, point.t, setting.h);
+    on_rods->Advance(&b, point.t, setting.h);
+    on_rods_again->Advance(&c, point.t, setting.h);
+    const double paths = (A02Top(a) - A02Top(b)).norm();
+    const double rounding = (A02Top(c) - A02Top(b)).norm();
+    std::printf("t = %4.1f: B0 on the two paths %.2e apart; one rounding on one path: %.2e\n",
+                point.t, paths, rounding);
+    EXPECT_LE(paths, std::max(1e-9, 4.0 * rounding)) << "t = " << point.t;
+    EXPECT_LE((A02Top(a) - point.B0).norm(), 1e-3) << "t = " << point.t;
+    EXPECT_LE((A02Top(b) - point.B0).norm(), 1e-3) << "t = " << point.t;
+    EXPECT_LE(testing::ConstraintResiduals(rods.model, b).position, 1e-9) << "t = " << point.t;
+    EXPECT_LE(testing::ConstraintResiduals(axial.model, a).position, 1e-9) << "t = " << point.t;
+  }
+  std::printf("(%.1f s CPU for the three runs)\n", ProcessCpuSeconds() - cpu0);
 }
 
-// At rtol 1e-10 a dopri5 stage lands within round-off of A02's first horizontal passage (t =
-// 0.7216), where the 40 loops lose rank at once and Ŝ is singular (a pivot of 1e-14): the Schur
-// path hands that factorization to its augmented solver (tangent_kkt_solver.h) instead of
-// rejecting the step down to h_min, and the run goes on to the published point at t = 1.
-TEST(BenchmarkScenes, IftommA02PassesItsFirstPassageOnTheSchurPathAtATightTolerance) {
+// At rtol 1e-10 the stages come close to A02's passages, where the 40 loops lose rank at once:
+// there the Schur solve is ill-conditioned (Ŝ singular at t = 0.72158, or the first refinement
+// correction large) and the passage solver takes the configuration (tangent_kkt_solver.h). Before
+// the handover on the refinement's measure the exact Schur solves amplified the stages' distance
+// from the manifold and B0 ended 2e-3 off at t = 20; now it stays on the published points to their
+// 6 digits (1e-5 asked) through all passages.
+TEST(BenchmarkScenes, IftommA02MeetsThePublishedPointsOnTheSchurPathAtATightTolerance) {
   const Scene scene = LoadExample("iftomm-a02-n40.xml");
   Workspace ws(scene.model);
   CalcForwardDynamics(scene.model, scene.state, &ws);
@@ -226,15 +276,21 @@ TEST(BenchmarkScenes, IftommA02PassesItsFirstPassageOnTheSchurPathAtATightTolera
   const std::unique_ptr<Integrator> dopri5 = MakeSceneIntegrator(scene.model, setting);
   State state = scene.state;
   const double cpu0 = ProcessCpuSeconds();
-  dopri5->Advance(&state, 1.0, setting.h);
-  const Vec3 B0 = state.R(BodyIndex(0)) * Vec3(0, 1, 0) + state.a(BodyIndex(0));
-  const double error = (B0 - Vec3(-1.15357e-1, -9.93324e-1, 0)).norm();
-  std::printf(
-      "A02 on the Schur path, dopri5 rtol 1e-10 to t = 1: B0 off the published point by "
-      "%.3g (%.2f s CPU, %lld steps rejected)\n",
-      error, ProcessCpuSeconds() - cpu0, static_cast<long long>(dopri5->stats().rejected_steps));
-  EXPECT_LE(error, 1e-5);  // the published point has 6 digits
-  EXPECT_LE(testing::ConstraintResiduals(scene.model, state).position, 1e-9);
+  const double t_end = kUnderAddressSanitizer ? 1.0 : 20.0;
+  if (kUnderAddressSanitizer) {
+    std::printf("note: to t = 1 only, not 20: this build has the address sanitizer\n");
+  }
+  for (const A02Point& point : kA02Published) {
+    if (point.t > t_end) break;
+    dopri5->Advance(&state, point.t, setting.h);
+    const double error = (A02Top(state) - point.B0).norm();
+    std::printf("A02 on the Schur path, dopri5 rtol 1e-10: B0 at t = %4.1f off the published point "
+                "by %.3g (%.2f s CPU, %lld steps rejected)\n",
+                point.t, error, ProcessCpuSeconds() - cpu0,
+                static_cast<long long>(dopri5->stats().rejected_steps));
+    EXPECT_LE(error, 1e-5) << "t = " << point.t;  // the published point has 6 digits
+    EXPECT_LE(testing::ConstraintResiduals(scene.model, state).position, 1e-9);
+  }
 }
 
 // Issue 12: Bricard's mechanism (IFToMM A04) has one of its 30 joint rows redundant at every
@@ -411,19 +467,10 @@ TEST(MeasureError, GivesTheErrorOfAFakeRun) {
 // About a minute in a release build; the address sanitizer makes it ten times that, so there it
 // runs 1e5 steps (the same comparison over a tenth of the span).
 TEST(BenchmarkScenes, RattleEnergyErrorStaysBoundedOverAMillionStepsOfATenLinkPendulum) {
-#if defined(__SANITIZE_ADDRESS__)
-  constexpr std::int64_t kSteps = 100000;
-  std::printf("note: 1e5 steps, not 1e6: this build has the address sanitizer\n");
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-  constexpr std::int64_t kSteps = 100000;
-  std::printf("note: 1e5 steps, not 1e6: this build has the address sanitizer\n");
-#else
-  constexpr std::int64_t kSteps = 1000000;
-#endif
-#else
-  constexpr std::int64_t kSteps = 1000000;
-#endif
+  constexpr std::int64_t kSteps = kUnderAddressSanitizer ? 100000 : 1000000;
+  if (kUnderAddressSanitizer) {
+    std::printf("note: 1e5 steps, not 1e6: this build has the address sanitizer\n");
+  }
   const Scene scene = LoadExample("chain-10.xml");
   const std::unique_ptr<Integrator> rattle =
       MakeSceneIntegrator(scene.model, Setting("rattle", 1e-3));

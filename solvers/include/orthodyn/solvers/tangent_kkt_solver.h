@@ -41,9 +41,14 @@ inline constexpr int kSimplicialMaxRows = 1000;
 /// factor it, while the augmented path can: it regularizes every row by δ and refines against
 /// δ = 0. So a Schur-path solver of a model with loops (and no compliant rows) keeps a second,
 /// augmented solver of the same model (analysed at set-up, with the redundant rows the first
-/// factorization found), and a factorization that finds Ŝ numerically singular is taken by it
-/// instead, for that configuration only; the step's error control judges the result as any
-/// other. A row whose Jacobian vanishes is refused as before.
+/// factorization found). It takes the configuration, until the next Factorize(), when Ŝ is
+/// numerically singular there, or when the Schur solve is ill-conditioned along its solution:
+/// the Schur path refines its solution against the unformed system (tangent_kkt_schur.cc), and a
+/// first correction above kPassageCorrection of the solution means the nearly dependent rows are
+/// excited, where the exact solve amplifies the stage's round-off off the manifold by 1/σ while
+/// the augmented solve, regularized by δ, does not. Both paths then treat a passage alike. The
+/// step's error control judges the result as any other. A row whose Jacobian vanishes is refused
+/// as before.
 ///
 /// Solves the saddle-point system of the paper's equations at a configuration x̄,
 ///
@@ -138,7 +143,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
     return at_singular_configuration() ? passage_->last_relative_residual_
                                        : last_relative_residual_;
   }
-  /// Augmented path: refinement steps of the last Solve.
+  /// Refinement steps of the last Solve (the Schur path refines where Ŝ is ill-conditioned or
+  /// the model has loops; see tangent_kkt_schur.cc).
   int last_refinement_steps() const {
     return at_singular_configuration() ? passage_->last_refinement_steps_ : last_refinement_steps_;
   }
@@ -192,6 +198,18 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::unique_ptr<TangentKktSolver> passage_;
   bool on_passage_ = false;
   double smallest_schur_pivot_ = 1.0;  // of the last factorization on the Schur path
+  // Refinement of the Schur solve (tangent_kkt_schur.cc), for models with loops and where that
+  // pivot is below kRefinedSchurPivot (fewer than 10 digits kept): ρ, the solution, the residual
+  // and the correction. A first correction above kPassageCorrection of the solution hands the
+  // configuration to the passage solver: measured on A02 at rtol 1e-10, 1e-10 there left B0
+  // 2.4e-8 apart from the augmented path's at t = 20, 1e-12 left 2.1e-9, the spread that one
+  // rounding of the initial velocity causes on either path alone.
+  static constexpr double kRefinedSchurPivot = 1e-6;
+  static constexpr double kPassageCorrection = 1e-12;
+  static constexpr int kMaxSchurRefinementSteps = 4;
+  bool refine_schur_ = false;
+  std::vector<Vec6> rho_, nu_solution_, nu_residual_;
+  Eigen::VectorXd sigma_residual_, mu_correction_;
   bool schur_filled_ = false;          // its Ŝ had no vanishing row
   bool may_have_redundant_rows_ = false;
   bool redundancy_checked_ = false;
@@ -205,6 +223,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   void TreatAsRedundant(const RedundantRows& rows);
   /// Takes `rows` as the redundant rows instead of detecting them (the passage solver).
   void AdoptRedundantRows(const RedundantRows& rows);
+  /// Factors the primary solver's configuration (its Jacobians, splits and tangent inertias).
+  void FactorizeAsPassage(const TangentKktSolver& primary);
   FactorStatus FillAndFactor();
   // tangent_kkt_solver.cc
   void CheckSolve(const FactorStatus& status) const;
@@ -217,7 +237,11 @@ class ORTHODYN_EXPORT TangentKktSolver {
   double* SchurValues();
   const double* SchurValues() const;
   FactorStatus FillSchur();
-  void SolveSchur(Eigen::VectorXd* mu);
+  /// False when the first refinement step finds the solve ill-conditioned along its solution
+  /// (a correction above kPassageCorrection of it) and a passage solver exists to take it.
+  bool SolveSchur(Eigen::VectorXd* mu);
+  void SolveSchurOnce(const Eigen::VectorXd& sigma, Eigen::VectorXd* mu);
+  void SchurResidual(const Eigen::VectorXd& mu);
   // tangent_kkt_augmented.cc
   void EquilibrateAugmented();
   void FillAugmented();
