@@ -197,9 +197,9 @@ void TangentKktSolver::SchurResidual(const Eigen::VectorXd& mu) {
         [&](auto fixed_rows, int k, int b) {
           constexpr int kRows = decltype(fixed_rows)::value;
           const double* block = A_j + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k;
-          internal::SubtractBlockTimes<kRows, kTangentDim>(
-              block, group.rows, nu_[static_cast<size_t>(b)].data(),
-              sigma_residual_.data() + group.offset);
+          internal::SubtractBlockTimes<kRows, kTangentDim>(block, group.rows,
+                                                           nu_[static_cast<size_t>(b)].data(),
+                                                           sigma_residual_.data() + group.offset);
           internal::AddTransposedBlockTimes<kRows, kTangentDim>(
               block, group.rows, mu_j, nu_residual_[static_cast<size_t>(b)].data());
         });
@@ -219,8 +219,8 @@ void TangentKktSolver::SchurResidual(const Eigen::VectorXd& mu) {
 // along the nearly dependent rows, where the unformed system [M₆, −Aᵀ; A, C] still determines
 // them to about ε / √p. Refinement with that system's residual and Ŝ's factor recovers them, each
 // step gaining about −log₁₀(ε / p) digits. Near a singular configuration of a model with loops the
-// first correction is the measure of how ill-conditioned the solve is along this right-hand side
-// (A02's artificially small pivots of its compliant redundant rows never show in it), and above
+// first correction measures how ill-conditioned the solve is along this right-hand side (A02's
+// small pivots next to its compliant redundant rows never show in it), and above
 // kPassageCorrection of the solution the passage solver takes the configuration
 // (tangent_kkt_solver.h).
 bool TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
@@ -231,6 +231,11 @@ bool TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
   }
   const Model& model = *model_;
   const int nb = model.num_bodies();
+  // The first solve after a factorization is the probe: a correction's size only means the
+  // solve's accuracy for a right-hand side of the problem's own scale, not for a Newton
+  // iteration's round-off-sized one, which may excite the redundant rows' directions.
+  const bool probe_passage = passage_ != nullptr && !probed_;
+  probed_ = true;
   rho_ = nu_;
   SolveSchurOnce(sigma_, mu);
   double last_correction = std::numeric_limits<double>::infinity();
@@ -246,7 +251,7 @@ bool TangentKktSolver::SolveSchur(Eigen::VectorXd* mu) {
       correction = std::max(correction, nu_[ib].cwiseAbs().maxCoeff());
       size = std::max(size, nu_solution_[ib].cwiseAbs().maxCoeff());
     }
-    if (steps == 0 && passage_ != nullptr && correction > kPassageCorrection * size) {
+    if (steps == 0 && probe_passage && correction > kPassageCorrection * size) {
       nu_.swap(nu_solution_);  // the unrefined solution, should the passage solver fail
       last_refinement_steps_ = 0;
       return false;

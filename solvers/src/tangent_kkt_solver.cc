@@ -296,8 +296,9 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
   }
   on_passage_ = false;
   const FactorStatus status = FillAndFactor();
-  refine_schur_ = !structure_->use_augmented && status.ok &&
-                  (passage_ != nullptr || smallest_schur_pivot_ < kRefinedSchurPivot);
+  probed_ = false;
+  refine_schur_ =
+      !structure_->use_augmented && status.ok && smallest_schur_pivot_ < kRefinedSchurPivot;
   // a rank that drops at an instant, not a row whose Jacobian vanishes (refused as before)
   if (passage_ != nullptr && schur_filled_ &&
       ((!status.ok && status.singular) ||

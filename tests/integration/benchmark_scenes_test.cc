@@ -263,10 +263,10 @@ TEST(BenchmarkScenes, IftommA02MovesAlikeOnBothSolverPaths) {
 
 // At rtol 1e-10 the stages come close to A02's passages, where the 40 loops lose rank at once:
 // there the Schur solve is ill-conditioned (Ŝ singular at t = 0.72158, or the first refinement
-// correction large) and the passage solver takes the configuration (tangent_kkt_solver.h). Before
-// the handover on the refinement's measure the exact Schur solves amplified the stages' distance
-// from the manifold and B0 ended 2e-3 off at t = 20; now it stays on the published points to their
-// 6 digits (1e-5 asked) through all passages.
+// correction above 1e-10 of the solution) and the passage solver takes the configuration
+// (tangent_kkt_solver.h). Without that handover the exact Schur solves amplified the stages'
+// distance from the manifold and B0 ended 2e-3 off at t = 20; with it B0 stays on the published
+// points to their 6 digits (1e-5 asked) through all passages.
 TEST(BenchmarkScenes, IftommA02MeetsThePublishedPointsOnTheSchurPathAtATightTolerance) {
   const Scene scene = LoadExample("iftomm-a02-n40.xml");
   Workspace ws(scene.model);
@@ -284,10 +284,11 @@ TEST(BenchmarkScenes, IftommA02MeetsThePublishedPointsOnTheSchurPathAtATightTole
     if (point.t > t_end) break;
     dopri5->Advance(&state, point.t, setting.h);
     const double error = (A02Top(state) - point.B0).norm();
-    std::printf("A02 on the Schur path, dopri5 rtol 1e-10: B0 at t = %4.1f off the published point "
-                "by %.3g (%.2f s CPU, %lld steps rejected)\n",
-                point.t, error, ProcessCpuSeconds() - cpu0,
-                static_cast<long long>(dopri5->stats().rejected_steps));
+    std::printf(
+        "A02 on the Schur path, dopri5 rtol 1e-10: B0 at t = %4.1f off the published point "
+        "by %.3g (%.2f s CPU, %lld steps rejected)\n",
+        point.t, error, ProcessCpuSeconds() - cpu0,
+        static_cast<long long>(dopri5->stats().rejected_steps));
     EXPECT_LE(error, 1e-5) << "t = " << point.t;  // the published point has 6 digits
     EXPECT_LE(testing::ConstraintResiduals(scene.model, state).position, 1e-9);
   }

@@ -43,12 +43,12 @@ inline constexpr int kSimplicialMaxRows = 1000;
 /// augmented solver of the same model (analysed at set-up, with the redundant rows the first
 /// factorization found). It takes the configuration, until the next Factorize(), when Ŝ is
 /// numerically singular there, or when the Schur solve is ill-conditioned along its solution:
-/// the Schur path refines its solution against the unformed system (tangent_kkt_schur.cc), and a
-/// first correction above kPassageCorrection of the solution means the nearly dependent rows are
-/// excited, where the exact solve amplifies the stage's round-off off the manifold by 1/σ while
-/// the augmented solve, regularized by δ, does not. Both paths then treat a passage alike. The
-/// step's error control judges the result as any other. A row whose Jacobian vanishes is refused
-/// as before.
+/// the Schur path refines its solution against the unformed system where Ŝ's pivots are small
+/// (tangent_kkt_schur.cc), and a first correction above kPassageCorrection of the solution in
+/// the first solve after a factorization means the nearly dependent rows are excited, where the
+/// exact solve amplifies a stage's distance from the manifold by about 1/σ and the augmented
+/// solve, regularized by δ, does not. Both paths then treat a passage alike. The step's error
+/// control judges the result as any other. A row whose Jacobian vanishes is refused as before.
 ///
 /// Solves the saddle-point system of the paper's equations at a configuration x̄,
 ///
@@ -143,8 +143,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
     return at_singular_configuration() ? passage_->last_relative_residual_
                                        : last_relative_residual_;
   }
-  /// Refinement steps of the last Solve (the Schur path refines where Ŝ is ill-conditioned or
-  /// the model has loops; see tangent_kkt_schur.cc).
+  /// Refinement steps of the last Solve (the Schur path refines where Ŝ is ill-conditioned; see
+  /// tangent_kkt_schur.cc).
   int last_refinement_steps() const {
     return at_singular_configuration() ? passage_->last_refinement_steps_ : last_refinement_steps_;
   }
@@ -198,19 +198,20 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::unique_ptr<TangentKktSolver> passage_;
   bool on_passage_ = false;
   double smallest_schur_pivot_ = 1.0;  // of the last factorization on the Schur path
-  // Refinement of the Schur solve (tangent_kkt_schur.cc), for models with loops and where that
-  // pivot is below kRefinedSchurPivot (fewer than 10 digits kept): ρ, the solution, the residual
-  // and the correction. A first correction above kPassageCorrection of the solution hands the
-  // configuration to the passage solver: measured on A02 at rtol 1e-10, 1e-10 there left B0
-  // 2.4e-8 apart from the augmented path's at t = 20, 1e-12 left 2.1e-9, the spread that one
-  // rounding of the initial velocity causes on either path alone.
+  // Refinement of the Schur solve (tangent_kkt_schur.cc) where that pivot is below
+  // kRefinedSchurPivot (fewer than 10 digits kept): ρ, the solution, the residual and the
+  // correction. In the first Solve after a Factorize, a first correction above kPassageCorrection
+  // of the solution (fewer than 10 digits) hands the configuration to the passage solver. On A02
+  // at rtol 1e-10 the Schur path then meets the published points to 1.4e-6 at t = 20, where it
+  // was 2e-3 off without the handover; Bricard's first corrections stay near 1e-12.
   static constexpr double kRefinedSchurPivot = 1e-6;
-  static constexpr double kPassageCorrection = 1e-12;
+  static constexpr double kPassageCorrection = 1e-10;
   static constexpr int kMaxSchurRefinementSteps = 4;
   bool refine_schur_ = false;
+  bool probed_ = false;  // the first Solve since Factorize has decided on the passage solver
   std::vector<Vec6> rho_, nu_solution_, nu_residual_;
   Eigen::VectorXd sigma_residual_, mu_correction_;
-  bool schur_filled_ = false;          // its Ŝ had no vanishing row
+  bool schur_filled_ = false;  // its Ŝ had no vanishing row
   bool may_have_redundant_rows_ = false;
   bool redundancy_checked_ = false;
   RedundantRows redundant_, treated_;
