@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "orthodyn/io/scene.h"
@@ -183,6 +184,22 @@ TEST(StabilityAcceptance, GeneralizedAlphaIsStableAtAMillisecondForEveryStiffnes
         RunStabilityRung(Load(c.scene_xml, c.name), "generalized-alpha", 1e-3, c.duration);
     EXPECT_EQ(rung.failure, StabilityFailure::kNone) << name << ": " << rung.message;
     EXPECT_EQ(rung.steps, 1000) << name;
+  }
+}
+
+// A 1e9 mass ratio or a 1e-9 kg link makes Ŝ's smallest pivot about 1e-9: the Schur solve alone
+// keeps some 7 digits there, and generalized-α's Newton, whose test asks the rows within a few
+// floors of round-off, stalled on them at every step above 1e-5. Refined against the unformed
+// system (tangent_kkt_schur.cc) the solves keep the digits the unformed system has, and the
+// Newton converges at the steps the other integrators take.
+TEST(StabilityAcceptance, GeneralizedAlphaConvergesAtExtremeMassRatios) {
+  for (const auto& [name, h] : {std::pair<const char*, double>{"mass-ratio-1e-6-in-1e3", 0.01},
+                                {"mass-ratio-1e3-in-1e-6", 0.02},
+                                {"near-massless-link-1e-9", 1e-3}}) {
+    const StabilityCase c = CaseNamed(name);
+    const StabilityRung rung =
+        RunStabilityRung(Load(c.scene_xml, c.name), "generalized-alpha", h, c.duration);
+    EXPECT_EQ(rung.failure, StabilityFailure::kNone) << name << ": " << rung.message;
   }
 }
 

@@ -294,6 +294,31 @@ TEST(BenchmarkScenes, IftommA02MeetsThePublishedPointsOnTheSchurPathAtATightTole
   }
 }
 
+// Singular passages pass under the integrators' error control: RATTLE at fixed steps stops at
+// A02's second passage (t = 1.244: simplified Newton stalls there even with its step halvings, an
+// open finding of the stability suite), while with step-doubling error control (rtol 1e-6) it
+// shrinks its step to about 1e-6 s next to each passage and goes on. To t = 2 here (two
+// passages, B0 at t = 1 within 1e-3 of the published point); the whole 20 s, every passage, take
+// 26 s of CPU (`orthodyn simulate` of the scene with that integrator) and end with status ok.
+TEST(BenchmarkScenes, IftommA02PassesItsPassagesWithRattleUnderErrorControl) {
+  const Scene scene = LoadExample("iftomm-a02-n40.xml");
+  const SceneIntegrator setting = Setting("rattle", 1e-3, 1e-6, 1e-7);
+  const std::unique_ptr<Integrator> rattle = MakeSceneIntegrator(scene.model, setting);
+  State state = scene.state;
+  const double cpu0 = ProcessCpuSeconds();
+  rattle->Advance(&state, 1.0, setting.h);
+  const double error = (A02Top(state) - kA02Published[0].B0).norm();
+  const double t_end = kUnderAddressSanitizer ? 1.3 : 2.0;
+  rattle->Advance(&state, t_end, setting.h);
+  std::printf(
+      "A02, RATTLE under error control (rtol 1e-6): B0 at t = 1 off the published point by "
+      "%.3g; t = %g reached, smallest step %.3g s (%.2f s CPU)\n",
+      error, state.t, rattle->stats().min_step, ProcessCpuSeconds() - cpu0);
+  EXPECT_LE(error, 1e-3);
+  EXPECT_EQ(state.t, t_end);
+  EXPECT_LE(testing::ConstraintResiduals(scene.model, state).position, 1e-9);
+}
+
 // Issue 12: Bricard's mechanism (IFToMM A04) has one of its 30 joint rows redundant at every
 // configuration; it is found at set-up, in the loop-closing joint, and the mechanism moves with
 // its one degree of freedom on the manifold: RATTLE at 1 ms over 5 s (one period and more) keeps
