@@ -43,6 +43,7 @@ void TangentKktSolver::CheckPivots(FactorStatus* status) {
     Eigen::Index row = 0;
     const double smallest = pivots.minCoeff(&row);
     smallest_schur_pivot_ = smallest;
+    small_pivots_ = static_cast<int>((pivots.array() < kRedundantPivot).count());
     if (!(smallest > kSingularSchurPivot)) {
       status->ok = false;
       status->singular = true;

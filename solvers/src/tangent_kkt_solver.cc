@@ -203,6 +203,15 @@ namespace {
 constexpr double kIllConditionedSchurPivot = 1e-12;
 }  // namespace
 
+void TangentKktSolver::DetectAndTreatRedundantRows() {
+  redundant_ = DetectRedundantRows(kRedundantRowTolerance);
+  redundancy_checked_ = true;
+  ++redundancy_detections_;
+  TreatAsRedundant(redundant_);
+  // now, not at the first passage: the stepping loop allocates nothing
+  if (passage_ != nullptr) passage_->AdoptRedundantRows(redundant_);
+}
+
 void TangentKktSolver::AdoptRedundantRows(const RedundantRows& rows) {
   redundant_ = rows;
   redundancy_checked_ = true;
@@ -287,15 +296,23 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
       }
     }
   }
+  bool detected = false;
   if (!redundancy_checked_) {
-    redundant_ = DetectRedundantRows(kRedundantRowTolerance);
-    redundancy_checked_ = true;
-    TreatAsRedundant(redundant_);
-    // now, not at the first passage: the stepping loop allocates nothing
-    if (passage_ != nullptr) passage_->AdoptRedundantRows(redundant_);
+    DetectAndTreatRedundantRows();
+    detected = true;
   }
   on_passage_ = false;
-  const FactorStatus status = FillAndFactor();
+  FactorStatus status = FillAndFactor();
+  if (!detected && status.ok && !structure_->use_augmented &&
+      small_pivots_ < static_cast<int>(treated_.rows.size()) &&
+      small_pivots_ != small_pivots_at_last_detection_) {
+    // The rank has risen since the rows were found (tangent_kkt_solver.h). Rare, so the
+    // detection may allocate; it runs again only once the count of small pivots changes.
+    DetectAndTreatRedundantRows();
+    detected = true;
+    status = FillAndFactor();
+  }
+  if (detected) small_pivots_at_last_detection_ = small_pivots_;
   probed_ = false;
   refine_schur_ =
       !structure_->use_augmented && status.ok && smallest_schur_pivot_ < kRefinedSchurPivot;

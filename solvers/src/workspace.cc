@@ -54,6 +54,9 @@ void Workspace::CheckBelongsTo(const Model& model) const {
 std::string Workspace::solver_method() const { return scratch_->kkt.method(); }
 
 const RedundantRows& Workspace::redundant_rows() const { return scratch_->kkt.redundant_rows(); }
+int Workspace::num_redundancy_detections() const {
+  return scratch_->kkt.num_redundancy_detections();
+}
 SchurFactorization Workspace::schur_factorization() const {
   return scratch_->kkt.uses_simplicial() ? SchurFactorization::kSimplicial
                                          : SchurFactorization::kCholmod;

@@ -294,6 +294,44 @@ TEST(BenchmarkScenes, IftommA02MeetsThePublishedPointsOnTheSchurPathAtATightTole
   }
 }
 
+// Redundant rows are found again when the rank changes: A02 set up at its horizontal passage (every
+// rod on the x axis) has 160 dependent rows there, 40 of them dependent only at that instant. Once
+// the mechanism has left the passage the Schur path sees fewer small pivots than rows treated,
+// finds the rows again (120, as anywhere else), and the run keeps its velocities on the
+// constraints to round-off, where treating the 40 as redundant for good left 1.8e-9 over 0.5 s.
+TEST(BenchmarkScenes, IftommA02SetUpAtAPassageFindsItsRedundantRowsAgainWhenItLeaves) {
+  std::string text = ReadExample("iftomm-a02-n40.xml");
+  for (const char* joint : {"crank", "coupler"}) {
+    for (int i = 0; i <= 40; ++i) {
+      const std::string from =
+          "<joint name=\"" + std::string(joint) + std::to_string(i) + "\" q=\"0\"";
+      const size_t at = text.find(from);
+      if (at == std::string::npos) continue;  // 41 cranks, 40 couplers
+      text.replace(at, from.size(),
+                   "<joint name=\"" + std::string(joint) + std::to_string(i) + "\" q=\"" +
+                       (joint[1] == 'r' ? "-1.5707963267948966" : "1.5707963267948966") + "\"");
+    }
+  }
+  JointRegistry registry = JointRegistry::WithBuiltins();
+  const Scene scene = LoadSceneString(text, registry, "a02-horizontal.xml");
+  Workspace ws(scene.model);
+  CalcForwardDynamics(scene.model, scene.state, &ws);
+  ASSERT_EQ(ws.solver_method().rfind("Schur", 0), 0u) << ws.solver_method();
+  EXPECT_EQ(ws.redundant_rows().rows.size(), 160u);
+  EXPECT_EQ(ws.num_redundancy_detections(), 1);
+
+  const SceneIntegrator setting = Setting("dopri5", 1e-3, 1e-8, 1e-9);
+  const std::unique_ptr<Integrator> dopri5 = MakeSceneIntegrator(scene.model, setting);
+  State state = scene.state;
+  dopri5->Advance(&state, 0.5, setting.h);
+  CalcForwardDynamics(scene.model, state, &ws);
+  EXPECT_EQ(ws.redundant_rows().rows.size(), 120u);
+  EXPECT_EQ(ws.num_redundancy_detections(), 2);
+  std::printf("A02 from its passage: velocity residual at most %.2e over 0.5 s\n",
+              dopri5->stats().max_velocity_residual);
+  EXPECT_LE(dopri5->stats().max_velocity_residual, 1e-12);
+}
+
 // Singular passages pass under the integrators' error control: RATTLE at fixed steps stops at
 // A02's second passage (t = 1.244: simplified Newton stalls there even with its step halvings, an
 // open finding of the stability suite), while with step-doubling error control (rtol 1e-6) it

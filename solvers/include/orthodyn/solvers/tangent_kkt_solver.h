@@ -122,8 +122,14 @@ class ORTHODYN_EXPORT TangentKktSolver {
   Eigen::Map<const Eigen::MatrixXd> joint_jacobian(int j) const {
     return G_[static_cast<size_t>(j)];
   }
-  /// The redundant joint rows found at the first Factorize() (empty before it).
+  /// The redundant joint rows found at the first Factorize() (empty before it), or where the
+  /// rank changed since (num_redundancy_detections()).
   const RedundantRows& redundant_rows() const { return redundant_; }
+  /// How often the redundant rows were found: once at the first Factorize(), and again at each
+  /// configuration where the Schur path finds a row treated as redundant independent of the
+  /// others (a mechanism set up at a singular configuration, where rows are dependent only at
+  /// that instant).
+  int num_redundancy_detections() const { return redundancy_detections_; }
   /// How the reduced system is solved, for reports.
   std::string method() const;
   int num_analyses() const {
@@ -212,6 +218,15 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::vector<Vec6> rho_, nu_solution_, nu_residual_;
   Eigen::VectorXd sigma_residual_, mu_correction_;
   bool schur_filled_ = false;  // its Ŝ had no vanishing row
+  // Rank changes on the Schur path. Each dependent row gives one pivot of Ŝ of about the
+  // compliance, 1e-8, or less (on whichever row of its set is eliminated last); a rank that drops
+  // at an instant gives pivots that fall towards 0. So fewer pivots below kRedundantPivot than
+  // rows treated means some treated rows have become independent: they were dependent only at the
+  // configuration where they were found (a set-up at a singular configuration).
+  static constexpr double kRedundantPivot = 1e-6;
+  int small_pivots_ = 0;                     // below kRedundantPivot, at the last factorization
+  int small_pivots_at_last_detection_ = -1;  // and at the last detection
+  int redundancy_detections_ = 0;
   bool may_have_redundant_rows_ = false;
   bool redundancy_checked_ = false;
   RedundantRows redundant_, treated_;
@@ -222,6 +237,9 @@ class ORTHODYN_EXPORT TangentKktSolver {
   RedundantRows DetectRedundantRows(double tolerance) const;
   // tangent_kkt_solver.cc
   void TreatAsRedundant(const RedundantRows& rows);
+  /// Finds the redundant rows at the factored configuration and treats them (and the passage
+  /// solver's) as such.
+  void DetectAndTreatRedundantRows();
   /// Takes `rows` as the redundant rows instead of detecting them (the passage solver).
   void AdoptRedundantRows(const RedundantRows& rows);
   /// Factors the primary solver's configuration (its Jacobians, splits and tangent inertias).

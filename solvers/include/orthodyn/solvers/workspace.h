@@ -60,8 +60,10 @@ class ORTHODYN_EXPORT Workspace {
   /// The factorization the joint rows' Schur complement actually got: kCholmod or kSimplicial
   /// (kAuto resolved by size), kCholmod also on the augmented path and without joint rows.
   SchurFactorization schur_factorization() const;
-  /// The redundant joint rows found at this Workspace's first factorization (redundant_rows.h).
+  /// The redundant joint rows found at this Workspace's first factorization (redundant_rows.h),
+  /// or found again where the rank rose since (TangentKktSolver::num_redundancy_detections()).
   const RedundantRows& redundant_rows() const;
+  int num_redundancy_detections() const;
   int num_symbolic_analyses() const;
   int num_numeric_factorizations() const;
   /// The augmented path's last solve: ‖K₀z − b‖∞ / (‖K₀‖∞ ‖z‖∞ + ‖b‖∞) after refinement stopped
