@@ -353,7 +353,7 @@ TEST(BenchmarkScenes, IftommA02PassesItsPassagesWithRattleUnderErrorControl) {
       "%.3g; t = %g reached, smallest step %.3g s (%.2f s CPU)\n",
       error, state.t, rattle->stats().min_step, ProcessCpuSeconds() - cpu0);
   EXPECT_LE(error, 1e-3);
-  EXPECT_EQ(state.t, t_end);
+  EXPECT_NEAR(state.t, t_end, 1e-12);  // reached, to round-off of t
   EXPECT_LE(testing::ConstraintResiduals(scene.model, state).position, 1e-9);
 }
 
