@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "testing/read_text.h"
 #include "testing/shared_robots.h"
 
 namespace orthodyn::cli::testing {
@@ -39,10 +40,7 @@ struct Result {
 };
 
 inline std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return orthodyn::testing::ReadText(path);
 }
 
 /// A CSV line's cells (no quoting in orthodyn's files); a trailing comma ends with an empty cell.

@@ -31,6 +31,7 @@
 #include "orthodyn/solvers/redundant_rows.h"
 #include "orthodyn/solvers/workspace.h"
 #include "testing/constraint_residuals.h"
+#include "testing/read_text.h"
 
 namespace orthodyn {
 namespace {
@@ -193,12 +194,8 @@ const A02Point kA02Published[] = {{1.0, Vec3(-1.15357e-1, -9.93324e-1, 0.0)},
 
 std::string ReadExample(const std::string& name) {
   const std::filesystem::path file = std::filesystem::path(ORTHODYN_EXAMPLE_SCENES) / name;
-  std::string text;
-  std::FILE* in = std::fopen(file.string().c_str(), "rb");
-  if (in == nullptr) throw std::runtime_error("cannot open " + file.string());
-  char buffer[4096];
-  for (size_t n; (n = std::fread(buffer, 1, sizeof(buffer), in)) > 0;) text.append(buffer, n);
-  std::fclose(in);
+  std::string text = testing::ReadText(file);
+  if (text.empty()) throw std::runtime_error("cannot read " + file.string());
   return text;
 }
 

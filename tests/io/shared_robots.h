@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "orthodyn/joints/registry.h"
+#include "testing/read_text.h"
 #include "testing/shared_robots.h"
 
 namespace orthodyn::testing {
@@ -26,13 +27,6 @@ inline std::vector<std::filesystem::path> RobotFiles() {
   }
   std::sort(files.begin(), files.end());
   return files;
-}
-
-inline std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 inline const JointRegistry& BuiltinRegistry() {
