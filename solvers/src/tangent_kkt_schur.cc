@@ -145,7 +145,8 @@ FactorStatus TangentKktSolver::FillSchur() {
 void TangentKktSolver::SolveSchurOnce(const Eigen::VectorXd& sigma, Eigen::VectorXd* mu) {
   const Model& model = *model_;
   for (int b = 0; b < model.num_bodies(); ++b) {
-    M6_llt_[static_cast<size_t>(b)].solveInPlace(nu_[static_cast<size_t>(b)]);
+    const auto ib = static_cast<size_t>(b);
+    nu_[ib] = M6_inverse_[ib] * nu_[ib];  // aliasing: Eigen evaluates into a temporary
   }
   if (structure_->num_rows == 0) return;
   mu_rhs_ = sigma;

@@ -16,6 +16,7 @@
 #include "orthodyn/core/model.h"
 #include "orthodyn/solvers/joint_inputs.h"
 #include "small_blocks.h"
+#include "tangent_inertia_inverse.h"
 
 namespace orthodyn {
 namespace {
@@ -25,21 +26,29 @@ constexpr int kOrthK[kOrthonormalityRows] = {0, 0, 0, 1, 1, 2};
 constexpr int kOrthL[kOrthonormalityRows] = {0, 1, 2, 1, 2, 2};
 
 // A = G T for one body block: T ν = vec([Q j(ω) | R v]), so the ω columns are −Σ_k (G_{r_k} Q)
-// j(e_k) and the v columns G_a R. Row by row in fixed-size arithmetic: a joint has a handful of
-// rows, and a dynamic-size product per row block costs more in dispatch than in flops.
-void TangentJacobian(const Eigen::Ref<const Eigen::MatrixXd>& G, const Mat3& Q, const Mat3& R,
-                     Eigen::Ref<Eigen::MatrixXd> A) {
-  using Row3 = Eigen::Matrix<double, 1, 3>;
-  for (Eigen::Index i = 0; i < G.rows(); ++i) {
-    const Row3 h0 = G.block<1, 3>(i, 0) * Q;
-    const Row3 h1 = G.block<1, 3>(i, 3) * Q;
-    const Row3 h2 = G.block<1, 3>(i, 6) * Q;
-    // h_k j(e_k) summed over k: row k of j(e_k) is zero, so each term has two entries.
-    A(i, 0) = h1(2) - h2(1);
-    A(i, 1) = h2(0) - h0(2);
-    A(i, 2) = h0(1) - h1(0);
-    A.block<1, 3>(i, 3).noalias() = G.block<1, 3>(i, 9) * R;
-  }
+// j(e_k) and the v columns G_a R. With H_k = G_{r_k} Q, column i of Σ_k H_k j(e_k) has two terms
+// (row k of j(e_k) is zero). G's block is m × 12 and A's m × 6, both contiguous; with m fixed
+// (the built-in joints) the products unroll, where a dynamic-size one costs more in dispatch than
+// in flops.
+template <int M>
+void TangentJacobianFixed(const double* g, int m, const Mat3& Q, const Mat3& R, double* a) {
+  const int rows = M == Eigen::Dynamic ? m : M;
+  using Block3 = Eigen::Matrix<double, M, 3>;
+  const Eigen::Map<const Eigen::Matrix<double, M, kBodyCoords>> G(g, rows, kBodyCoords);
+  Eigen::Map<Eigen::Matrix<double, M, kTangentDim>> A(a, rows, kTangentDim);
+  const Block3 H0 = G.template middleCols<3>(0).lazyProduct(Q);
+  const Block3 H1 = G.template middleCols<3>(3).lazyProduct(Q);
+  const Block3 H2 = G.template middleCols<3>(6).lazyProduct(Q);
+  A.col(0) = H1.col(2) - H2.col(1);
+  A.col(1) = H2.col(0) - H0.col(2);
+  A.col(2) = H0.col(1) - H1.col(0);
+  A.template rightCols<3>() = G.template rightCols<3>().lazyProduct(R);
+}
+
+void TangentJacobian(const double* g, int m, const Mat3& Q, const Mat3& R, double* a) {
+  internal::WithRowCount(m, [&](auto fixed_rows) {
+    TangentJacobianFixed<decltype(fixed_rows)::value>(g, m, Q, R, a);
+  });
 }
 
 // ⟨Z, T e_i⟩ for the six tangent directions: (vee(B − Bᵀ), Rᵀ z_a) with B = Qᵀ Z_R.
@@ -74,6 +83,23 @@ Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
   M6.bottomRightCorner<3, 3>() = body.mass() * (R.transpose() * R);
   if (body.turns_freely()) M6.topLeftCorner<3, 3>() = body.tangent_inertia().topLeftCorner<3, 3>();
   return M6;
+}
+
+// Y = M₆⁻¹ Aᵀ for one body's m × 6 block of a joint's A (contiguous, m rows) into its 6 × m block
+// of Y (column stride 6 × the joint's bodies), in fixed-size arithmetic for the common row counts.
+template <typename ABlock, typename YBlock>
+void MultiplyInverseByTransposed(const Mat6& M6_inverse, const ABlock& A, YBlock& Y) {
+  internal::WithRowCount(static_cast<int>(A.rows()), [&](auto fixed_rows) {
+    constexpr int kRows = decltype(fixed_rows)::value;
+    if constexpr (kRows == Eigen::Dynamic) {
+      Y.noalias() = M6_inverse * A.transpose();
+    } else {
+      const Eigen::Map<const Eigen::Matrix<double, kRows, kTangentDim>> A_fixed(A.data());
+      Eigen::Map<Eigen::Matrix<double, kTangentDim, kRows>, 0, Eigen::OuterStride<>> Y_fixed(
+          Y.data(), Eigen::OuterStride<>(Y.outerStride()));
+      Y_fixed.noalias() = M6_inverse.lazyProduct(A_fixed.transpose());
+    }
+  });
 }
 
 // out = (block product of each group's Jacobian blocks with its bodies' entries of v), group by
@@ -121,8 +147,8 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   M6_.assign(static_cast<size_t>(nb), Mat6::Identity());
   for (int b = 0; b < nb; ++b) {
     M6_[static_cast<size_t>(b)] = model.body(BodyIndex(b)).tangent_inertia();
-    M6_llt_.emplace_back(M6_[static_cast<size_t>(b)]);
   }
+  M6_inverse_.assign(static_cast<size_t>(nb), Mat6::Identity());
   normal_.assign(static_cast<size_t>(nb), Mat34::Zero());
   nu_.assign(static_cast<size_t>(nb), Vec6::Zero());
   residual_.assign(static_cast<size_t>(nb), Mat34::Zero());
@@ -258,15 +284,13 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
     R_[ib] = R;
     Q_[ib] = Q;
     M6_[ib] = TangentInertiaAt(body, Q, R);
-    if (body.has_definite_tangent_inertia()) {
-      M6_llt_[ib].compute(M6_[ib]);
-      if (M6_llt_[ib].info() != Eigen::Success) {
-        throw NumericalError(
-            fmt::format("t = {:.6g}: body '{}': the 6×6 tangent inertia is not positive definite "
-                        "at this configuration (Cholesky failed); R is far from a rotation",
-                        t, body.name()),
-            t, fmt::format("body '{}'", body.name()));
-      }
+    if (body.has_definite_tangent_inertia() &&
+        !internal::InvertTangentInertia(M6_[ib], &M6_inverse_[ib])) {
+      throw NumericalError(
+          fmt::format("t = {:.6g}: body '{}': the 6×6 tangent inertia is not positive definite "
+                      "at this configuration; R is far from a rotation",
+                      t, body.name()),
+          t, fmt::format("body '{}'", body.name()));
     }
   }
   t_ = t;
@@ -286,14 +310,9 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
         continue;
       }
       const auto ib = static_cast<size_t>(b.value());
-      TangentJacobian(G.middleCols<kBodyCoords>(kBodyCoords * k), Q_[ib], R_[ib], A);
-      if (!structure_->use_augmented) {
-        for (Eigen::Index c = 0; c < Y.cols(); ++c) {
-          Vec6 y = A.row(c).transpose();
-          M6_llt_[ib].solveInPlace(y);
-          Y.col(c) = y;
-        }
-      }
+      TangentJacobian(G.data() + G.rows() * kBodyCoords * k, static_cast<int>(G.rows()), Q_[ib],
+                      R_[ib], A.data());
+      if (!structure_->use_augmented) MultiplyInverseByTransposed(M6_inverse_[ib], A, Y);
     }
   }
   bool detected = false;

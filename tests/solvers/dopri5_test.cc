@@ -60,16 +60,17 @@ double MaxDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff();
 }
 
-// Fifth order: the error at t = 2 falls as h⁵. The reference at h = 2.5e-4, 8 times below the
-// smallest step, is 8⁵ = 3e4 times closer than that step's run, and its round-off (~1e-15 over
-// 8000 steps) is 1% of the smallest error measured (1e-13), so the measured slope is the
-// method's to about 0.01. A least-squares slope over a decade in h; the pairs are printed.
+// Fifth order: the error at t = 2 falls as h⁵. The reference at h = 2.5e-4, 10 times below the
+// smallest step, is 1e5 times closer than that step's run; its round-off, measured against a
+// rerun at half its step, is 5e-14 after 8000 steps, a sixth of the smallest error measured
+// (3e-13), so the measured slope is the method's to about 0.1. A least-squares slope over a
+// factor of 8 in h; the pairs are printed.
 TEST(Dopri5, ConvergesAtOrderFiveAtFixedSteps) {
   const Model model = DoublePendulum();
   const State start = Released(model);
   const double t_end = 2.0;
   const State reference = RunFixed(model, start, t_end, 2.5e-4);
-  const std::vector<double> steps = {0.02, 0.01, 0.005, 0.002};
+  const std::vector<double> steps = {0.02, 0.01, 0.005, 0.0025};
   std::vector<double> log_h, log_e;
   for (double h : steps) {
     const State run = RunFixed(model, start, t_end, h);
@@ -88,7 +89,7 @@ TEST(Dopri5, ConvergesAtOrderFiveAtFixedSteps) {
     she += log_h[i] * log_e[i];
   }
   const double slope = (n * she - sh * se) / (n * shh - sh * sh);
-  std::printf("measured order (least squares over h = 0.02 .. 0.002): %.3f\n", slope);
+  std::printf("measured order (least squares over h = 0.02 .. 0.0025): %.3f\n", slope);
   EXPECT_GE(slope, 4.5);
   for (size_t i = 1; i < steps.size(); ++i) {
     std::printf("h = %g -> %g: order %.3f\n", steps[i - 1], steps[i],

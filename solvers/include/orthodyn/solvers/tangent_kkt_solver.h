@@ -172,17 +172,17 @@ class ORTHODYN_EXPORT TangentKktSolver {
   };
   std::vector<GroupLayout> groups_;
   std::vector<int> slot_body_;
-  std::vector<Mat3> R_;                   // R̄ per body
-  std::vector<Mat3> Q_;                   // R̄⁻ᵀ per body
-  std::vector<Mat6> M6_;                  // per body: Tᵀ M T at R̄
-  std::vector<Eigen::LLT<Mat6>> M6_llt_;  // per body, Schur path only
-  JointBlocks G_;                         // per joint: m × 12 nb
-  JointBlocks A_;                         // per joint: m × 6 nb, G T
-  JointBlocks Y_;                         // per joint: 6 nb × m, M₆⁻¹ Aᵀ per body block
-  std::vector<Mat34> normal_;             // per body: the normal part [R S | 0]
-  std::vector<Vec6> nu_;                  // per body: tangent velocity
-  mutable std::vector<Mat34> residual_;   // per body: M u − r − Gᵀμ, for RecoverLambda
-  Eigen::VectorXd sigma_, mu_rhs_;        // joint rows
+  std::vector<Mat3> R_;                  // R̄ per body
+  std::vector<Mat3> Q_;                  // R̄⁻ᵀ per body
+  std::vector<Mat6> M6_;                 // per body: Tᵀ M T at R̄
+  std::vector<Mat6> M6_inverse_;         // per body, Schur path only
+  JointBlocks G_;                        // per joint: m × 12 nb
+  JointBlocks A_;                        // per joint: m × 6 nb, G T
+  JointBlocks Y_;                        // per joint: 6 nb × m, M₆⁻¹ Aᵀ per body block
+  std::vector<Mat34> normal_;            // per body: the normal part [R S | 0]
+  std::vector<Vec6> nu_;                 // per body: tangent velocity
+  mutable std::vector<Mat34> residual_;  // per body: M u − r − Gᵀμ, for RecoverLambda
+  Eigen::VectorXd sigma_, mu_rhs_;       // joint rows
   double compliant_h_ = 0.0;  // compliant rows: the step they are formed for (0: D set directly),
   Eigen::VectorXd compliant_k_, compliant_d_;      // their k and d,
   Eigen::VectorXd compliant_weight_, compliance_;  // and a and D at the last Factorize
