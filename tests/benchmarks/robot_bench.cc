@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <string>
 
 #include "bench_robots.h"
@@ -49,7 +50,14 @@ void BM_RobotStep(benchmark::State& bench, const RobotCase& c) {
     }
   }
   Describe(robot, bench);
-  bench.counters["rejected_steps"] = static_cast<double>(robot.stats().rejected_steps);
+  const IntegratorStats& stats = robot.stats();
+  bench.counters["rejected_steps"] = static_cast<double>(stats.rejected_steps);
+  // what a step costs in the solver's units: its Newton iterations (one solve each, after the
+  // first) and factorizations (substeps of stiff elements show here)
+  const double steps_taken = std::max<double>(1.0, static_cast<double>(stats.steps));
+  bench.counters["newton_per_step"] = static_cast<double>(stats.newton_iterations) / steps_taken;
+  bench.counters["factorizations_per_step"] =
+      static_cast<double>(stats.numeric_factorizations) / steps_taken;
 }
 
 const bool registered = [] {
