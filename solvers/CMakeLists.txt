@@ -2,6 +2,7 @@
 # private: no public header includes cholmod.h.
 orthodyn_add_room(solvers DEPENDS joints SOURCES
   src/batch.cc
+  src/block_tree_cholesky.cc
   src/check_sizes.cc
   src/cholmod_solver.cc
   src/constraint_hessian.cc

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "orthodyn/core/model.h"
 #include "orthodyn/solvers/tangent_kkt_solver.h"
@@ -50,10 +51,27 @@ void ScatterBlockProductAnySize(const double* a, const double* y, int y_stride, 
 // diagonal) gives a pivot size that means the same in every unit system. A row whose diagonal is
 // not positive has no weight at all (its Jacobian row vanishes) and fails here.
 double* TangentKktSolver::SchurValues() {
-  return use_simplicial_ ? simplicial_.values() : cholmod_.values();
+  return const_cast<double*>(std::as_const(*this).SchurValues());
 }
 const double* TangentKktSolver::SchurValues() const {
-  return use_simplicial_ ? simplicial_.values() : cholmod_.values();
+  switch (schur_factorization_) {
+    case SchurFactorization::kBlockTree:
+      return block_tree_.values();
+    case SchurFactorization::kSimplicial:
+      return simplicial_.values();
+    default:
+      return cholmod_.values();
+  }
+}
+int TangentKktSolver::SchurSize() const {
+  switch (schur_factorization_) {
+    case SchurFactorization::kBlockTree:
+      return block_tree_.size();
+    case SchurFactorization::kSimplicial:
+      return simplicial_.size();
+    default:
+      return cholmod_.size();
+  }
 }
 
 FactorStatus TangentKktSolver::FillSchur() {
@@ -162,8 +180,16 @@ void TangentKktSolver::SolveSchurOnce(const Eigen::VectorXd& sigma, Eigen::Vecto
         });
   }
   mu_rhs_.array() *= scale_.array();
-  CheckSolve(use_simplicial_ ? simplicial_.Solve(mu_rhs_.data(), mu->data())
-                             : cholmod_.Solve(mu_rhs_.data(), mu->data()));
+  switch (schur_factorization_) {
+    case SchurFactorization::kBlockTree:
+      CheckSolve(block_tree_.Solve(mu_rhs_.data(), mu->data()));
+      break;
+    case SchurFactorization::kSimplicial:
+      CheckSolve(simplicial_.Solve(mu_rhs_.data(), mu->data()));
+      break;
+    default:
+      CheckSolve(cholmod_.Solve(mu_rhs_.data(), mu->data()));
+  }
   mu->array() *= scale_.array();
   for (int j = 0; j < structure_->num_groups; ++j) {
     const GroupLayout& group = groups_[static_cast<size_t>(j)];

@@ -186,19 +186,30 @@ TangentKktSolver::TangentKktSolver(const Model& model,
     cholmod_.Analyze(p.size, p.col_ptr, p.row_index);
   } else if (structure_->num_rows > 0) {
     scale_.setOnes(structure_->num_rows);
-    const CholmodSolver::Ordering ordering =
-        CholmodSolver::Order(structure_->num_rows, structure_->col_ptr, structure_->row_index);
-    // CHOLMOD's analysis goes supernodal only when its flops per factor entry say dense kernels
-    // pay; when it does not, ours does the same elimination with less bookkeeping. Only the
-    // factorization in use keeps its symbolic factor and matrix.
-    use_simplicial_ = factorization == SchurFactorization::kSimplicial ||
-                      (factorization == SchurFactorization::kAuto &&
-                       (!ordering.supernodal || structure_->num_rows <= kSimplicialMaxRows));
-    if (use_simplicial_) {
-      simplicial_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index,
-                          ordering.permutation);
+    if ((factorization == SchurFactorization::kAuto ||
+         factorization == SchurFactorization::kBlockTree) &&
+        block_tree_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index,
+                            structure_->row_joint)) {
+      schur_factorization_ = SchurFactorization::kBlockTree;
     } else {
-      cholmod_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index, ordering);
+      const CholmodSolver::Ordering ordering =
+          CholmodSolver::Order(structure_->num_rows, structure_->col_ptr, structure_->row_index);
+      // CHOLMOD's analysis goes supernodal only when its flops per factor entry say dense kernels
+      // pay; when it does not, ours does the same elimination with less bookkeeping. Only the
+      // factorization in use keeps its symbolic factor and matrix.
+      const bool simplicial =
+          factorization == SchurFactorization::kSimplicial ||
+          factorization == SchurFactorization::kBlockTree ||
+          (factorization == SchurFactorization::kAuto &&
+           (!ordering.supernodal || structure_->num_rows <= kSimplicialMaxRows));
+      if (simplicial) {
+        schur_factorization_ = SchurFactorization::kSimplicial;
+        simplicial_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index,
+                            ordering.permutation);
+      } else {
+        cholmod_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index,
+                         ordering);
+      }
     }
     rho_.assign(static_cast<size_t>(nb), Vec6::Zero());
     nu_solution_ = rho_;
@@ -263,7 +274,12 @@ void TangentKktSolver::SetCompliance(const Eigen::VectorXd& D) {
 std::string TangentKktSolver::method() const {
   if (structure_->use_augmented) return "augmented quasi-definite LDLT (" + cholmod_.method() + ")";
   if (structure_->num_rows == 0) return "block-diagonal (no joint rows)";
-  if (use_simplicial_) return "Schur complement Cholesky (orthodyn simplicial, CHOLMOD ordering)";
+  if (schur_factorization_ == SchurFactorization::kSimplicial) {
+    return "Schur complement Cholesky (orthodyn simplicial, CHOLMOD ordering)";
+  }
+  if (schur_factorization_ == SchurFactorization::kBlockTree) {
+    return "Schur complement Cholesky (orthodyn block tree, joint by joint without fill)";
+  }
   return "Schur complement Cholesky (" + cholmod_.method() + ")";
 }
 
@@ -370,7 +386,18 @@ FactorStatus TangentKktSolver::FillAndFactor() {
     status = FillSchur();  // equilibrated: a row with a zero diagonal fails here already
     schur_filled_ = status.ok;
   }
-  if (status.ok) status = use_simplicial_ ? simplicial_.Factorize() : cholmod_.Factorize();
+  if (status.ok) {
+    switch (schur_factorization_) {
+      case SchurFactorization::kBlockTree:
+        status = block_tree_.Factorize();
+        break;
+      case SchurFactorization::kSimplicial:
+        status = simplicial_.Factorize();
+        break;
+      default:
+        status = cholmod_.Factorize();
+    }
+  }
   if (status.ok) CheckPivots(&status);
   return status;
 }

@@ -58,8 +58,7 @@ int Workspace::num_redundancy_detections() const {
   return scratch_->kkt.num_redundancy_detections();
 }
 SchurFactorization Workspace::schur_factorization() const {
-  return scratch_->kkt.uses_simplicial() ? SchurFactorization::kSimplicial
-                                         : SchurFactorization::kCholmod;
+  return scratch_->kkt.schur_factorization();
 }
 int Workspace::num_symbolic_analyses() const { return scratch_->kkt.num_analyses(); }
 int Workspace::num_numeric_factorizations() const { return scratch_->kkt.num_factorizations(); }

@@ -522,36 +522,53 @@ TEST(MeasureError, GivesTheErrorOfAFakeRun) {
   }
 }
 
-// RATTLE is symplectic: over 1e6 steps of the 10-link pendulum (chain-10, 1000 s of a chaotic
-// swing) its energy error oscillates without a trend, so the largest error in the last tenth of the
-// run is within 2x of the largest in the first tenth (a drift proportional to t would make it 9x).
-// About a minute in a release build; the address sanitizer makes it ten times that, so there it
-// runs 1e5 steps (the same comparison over a tenth of the span).
+// RATTLE is symplectic: over 1e6 steps of the 10-link pendulum (chain-10, a chaotic swing) its
+// energy error oscillates about the modified energy without a trend, so its root mean square over
+// the last tenth of the run is within 2x of that over the first tenth (a drift proportional to t
+// would make it about 19x). The largest error of a tenth is printed, not asserted: it is an
+// extreme value of a chaotic run, one whip of the chain, and measured between 0.014 and 0.031 J
+// from tenth to tenth, so a change in rounding alone moves the last-to-first ratio of maxima
+// between 0.7 and 2.1, where the RMS stays at 5.5e-4 to 6.3e-4 J. The step is 0.5 ms: at 1 ms the
+// chain's fastest whips leave the regime of backward error analysis, and the mean energy error
+// wanders by about 0.1 J over 1000 s, its sign set by rounding (README, "Stiff and extreme cases").
+// About 30 s in a release build; the address sanitizer makes it ten times that, so there it runs
+// 1e5 steps (the same comparison over a tenth of the span).
 TEST(BenchmarkScenes, RattleEnergyErrorStaysBoundedOverAMillionStepsOfATenLinkPendulum) {
   constexpr std::int64_t kSteps = kUnderAddressSanitizer ? 100000 : 1000000;
+  constexpr std::int64_t kTenth = kSteps / 10;
+  constexpr double kStep = 5e-4;
   if (kUnderAddressSanitizer) {
     std::printf("note: 1e5 steps, not 1e6: this build has the address sanitizer\n");
   }
   const Scene scene = LoadExample("chain-10.xml");
   const std::unique_ptr<Integrator> rattle =
-      MakeSceneIntegrator(scene.model, Setting("rattle", 1e-3));
+      MakeSceneIntegrator(scene.model, Setting("rattle", kStep));
   State state = scene.state;
   const double e0 = *TotalEnergy(scene.model, state);
-  double first_tenth = 0.0, last_tenth = 0.0;
+  double first_max = 0.0, last_max = 0.0, first_squares = 0.0, last_squares = 0.0;
   const double cpu0 = ProcessCpuSeconds();
   for (std::int64_t n = 1; n <= kSteps; ++n) {
-    rattle->Step(&state, 1e-3);
+    rattle->Step(&state, kStep);
     const double error = std::abs(*TotalEnergy(scene.model, state) - e0);
-    if (n <= kSteps / 10) first_tenth = std::max(first_tenth, error);
-    if (n > kSteps - kSteps / 10) last_tenth = std::max(last_tenth, error);
+    if (n <= kTenth) {
+      first_max = std::max(first_max, error);
+      first_squares += error * error;
+    }
+    if (n > kSteps - kTenth) {
+      last_max = std::max(last_max, error);
+      last_squares += error * error;
+    }
   }
+  const double first_rms = std::sqrt(first_squares / kTenth);
+  const double last_rms = std::sqrt(last_squares / kTenth);
   std::printf(
-      "RATTLE h = 1e-3, %lld steps: max |E - E0| %.3g J in the first tenth, %.3g J in the "
-      "last (%.1f s CPU)\n",
-      static_cast<long long>(kSteps), first_tenth, last_tenth, ProcessCpuSeconds() - cpu0);
+      "RATTLE h = %g, %lld steps: |E - E0| RMS %.3g J in the first tenth, %.3g J in the last "
+      "(largest %.3g and %.3g J; %.1f s CPU)\n",
+      kStep, static_cast<long long>(kSteps), first_rms, last_rms, first_max, last_max,
+      ProcessCpuSeconds() - cpu0);
   ASSERT_TRUE(state.x.allFinite());
-  EXPECT_GT(first_tenth, 0.0);
-  EXPECT_LE(last_tenth, 2.0 * first_tenth);
+  EXPECT_GT(first_rms, 0.0);
+  EXPECT_LE(last_rms, 2.0 * first_rms);
 }
 
 }  // namespace

@@ -135,8 +135,8 @@ State MovingBusyChain(const Model& model) {
   return s;
 }
 
-// Both factorizations of the joint rows' Schur complement (CHOLMOD and the in-house simplicial
-// one that small scenes take) keep their workspaces between calls.
+// Each factorization of the joint rows' Schur complement (CHOLMOD and the in-house simplicial
+// and block-tree ones that small scenes and trees take) keeps its workspaces between calls.
 class AllocationByFactorization : public ::testing::TestWithParam<SchurFactorization> {};
 
 TEST_P(AllocationByFactorization, RattleStepsAndForwardDynamicsAllocateNothing) {
@@ -213,7 +213,8 @@ TEST_P(AllocationByFactorization, Dopri5StepsAndDenseOutputAllocateNothing) {
 
 INSTANTIATE_TEST_SUITE_P(Schur, AllocationByFactorization,
                          ::testing::Values(SchurFactorization::kCholmod,
-                                           SchurFactorization::kSimplicial));
+                                           SchurFactorization::kSimplicial,
+                                           SchurFactorization::kBlockTree));
 
 // Forward dynamics through the joint-space API, output-argument form, at a new (q, v, τ) each
 // call.

@@ -1,6 +1,8 @@
-// The two factorizations of the joint rows' Schur complement (WorkspaceOptions::
-// schur_factorization) solve the same system in the same elimination order: on every scene they
-// must give the same accelerations and multipliers up to rounding, and RATTLE the same trajectory.
+// The three factorizations of the joint rows' Schur complement (WorkspaceOptions::
+// schur_factorization) solve the same system, CHOLMOD and SimplicialCholesky in the same
+// elimination order and BlockTreeCholesky joint by joint in an order without fill: on every scene
+// they must give the same accelerations and multipliers up to rounding, and RATTLE the same
+// trajectory.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -23,9 +25,10 @@
 namespace orthodyn {
 namespace {
 
-// Same order, different rounding: the results differ by about n ε κ(Ŝ) relative, with n the
-// joint rows and κ(Ŝ) the equilibrated S's condition number; the scenes below have n ≤ 200 and
-// κ(Ŝ) well below 1e4, so 1e-9 leaves a wide margin and still catches any wrong entry.
+// Backward-stable Cholesky factorizations in any order: the results differ by about n ε κ(Ŝ)
+// relative, with n the joint rows and κ(Ŝ) the equilibrated S's condition number; the scenes below
+// have n ≤ 200 and κ(Ŝ) well below 1e4, so 1e-9 leaves a wide margin and still catches any wrong
+// entry.
 constexpr double kAgreement = 1e-9;
 
 Workspace MakeWorkspace(const Model& model, SchurFactorization factorization) {
@@ -34,20 +37,35 @@ Workspace MakeWorkspace(const Model& model, SchurFactorization factorization) {
   return Workspace(model, options);
 }
 
-void ExpectSameForwardDynamics(const Model& model, const State& s, const std::string& scene) {
+// The block-tree factorization serves joint graphs with an elimination order without fill
+// (trees, and loops closed through the world alone); any other gets the simplicial one instead,
+// reported as such.
+void ExpectSameForwardDynamics(const Model& model, const State& s, const std::string& scene,
+                               bool without_fill = true) {
   Workspace cholmod = MakeWorkspace(model, SchurFactorization::kCholmod);
   Workspace simplicial = MakeWorkspace(model, SchurFactorization::kSimplicial);
+  Workspace block_tree = MakeWorkspace(model, SchurFactorization::kBlockTree);
+  Workspace automatic = MakeWorkspace(model, SchurFactorization::kAuto);
   ASSERT_EQ(cholmod.schur_factorization(), SchurFactorization::kCholmod) << scene;
   ASSERT_EQ(simplicial.schur_factorization(), SchurFactorization::kSimplicial) << scene;
+  ASSERT_EQ(block_tree.schur_factorization(),
+            without_fill ? SchurFactorization::kBlockTree : SchurFactorization::kSimplicial)
+      << scene;
+  if (without_fill) {
+    EXPECT_EQ(automatic.schur_factorization(), SchurFactorization::kBlockTree) << scene;
+  }
   CalcForwardDynamics(model, s, &cholmod);
-  CalcForwardDynamics(model, s, &simplicial);
   const double scale = 1.0 + cholmod.xddot.cwiseAbs().maxCoeff();
-  const double difference = (cholmod.xddot - simplicial.xddot).cwiseAbs().maxCoeff();
-  EXPECT_LE(difference, kAgreement * scale) << scene;
   const double mu_scale = 1.0 + cholmod.mu.cwiseAbs().maxCoeff();
-  EXPECT_LE((cholmod.mu - simplicial.mu).cwiseAbs().maxCoeff(), kAgreement * mu_scale) << scene;
-  std::printf("%s: %d joint rows, max |Δẍ| = %.2e (|ẍ| ≤ %.2e)\n", scene.c_str(),
-              model.num_joint_rows(), difference, scale - 1.0);
+  for (Workspace* other : {&simplicial, &block_tree}) {
+    CalcForwardDynamics(model, s, other);
+    const double difference = (cholmod.xddot - other->xddot).cwiseAbs().maxCoeff();
+    EXPECT_LE(difference, kAgreement * scale) << scene << ", " << other->solver_method();
+    EXPECT_LE((cholmod.mu - other->mu).cwiseAbs().maxCoeff(), kAgreement * mu_scale)
+        << scene << ", " << other->solver_method();
+    std::printf("%s, %s: %d joint rows, max |Δẍ| = %.2e (|ẍ| ≤ %.2e)\n", scene.c_str(),
+                other->solver_method().c_str(), model.num_joint_rows(), difference, scale - 1.0);
+  }
 }
 
 State RandomJointState(const Model& model, std::mt19937& rng) {
@@ -88,34 +106,44 @@ TEST(SchurFactorization, BothAgreeOnRandomChainsOfEveryJointType) {
   }
 }
 
-// A closed loop (crank, coupler, rocker: revolute–spherical–spherical–revolute), where the
-// ordering makes fill that a tree does not, at a configuration off the loop's manifold.
-TEST(SchurFactorization, BothAgreeOnAClosedLoop) {
+// A closed loop (crank, coupler, rocker: revolute–spherical–spherical–revolute) at a
+// configuration off the loop's manifold. Closed through the world, its joints couple in a path
+// (the world is no unknown), which the block-tree factorization takes; closed through a moving
+// frame hinged to the world, they couple in a cycle, where every order makes fill and the block
+// tree hands over to the simplicial factorization.
+TEST(SchurFactorization, AllAgreeOnAClosedLoop) {
   const JointRegistry registry = JointRegistry::WithBuiltins();
-  ModelBuilder builder;
-  const Mat3 I = Vec3(0.02, 0.03, 0.01).asDiagonal();
-  const BodyIndex crank = builder.AddBody(Body("crank", 1.0, Vec3(0, 0, 0.1), I));
-  const BodyIndex coupler = builder.AddBody(Body("coupler", 0.5, Vec3(0.2, 0, 0), I));
-  const BodyIndex rocker = builder.AddBody(Body("rocker", 0.8, Vec3(0, 0, 0.15), I));
-  auto add = [&](const std::string& name, const std::string& type, BodyIndex a, BodyIndex b,
-                 const Vec3& p_a, const Vec3& p_b) {
-    JointSpec spec;
-    spec.name = name;
-    spec.type = type;
-    spec.bodies = {a, b};
-    spec.axis = Vec3::UnitY();
-    spec.X_PJ.col(3) = p_a;
-    spec.X_CJ.col(3) = p_b;
-    builder.AddJoint(registry.Create(spec));
-  };
-  add("ground-crank", "revolute", kWorld, crank, Vec3::Zero(), Vec3::Zero());
-  add("crank-coupler", "spherical", crank, coupler, Vec3(0, 0, 0.2), Vec3::Zero());
-  add("coupler-rocker", "spherical", coupler, rocker, Vec3(0.4, 0, 0), Vec3(0, 0, 0.3));
-  add("rocker-ground", "revolute", rocker, kWorld, Vec3::Zero(), Vec3(0.4, 0, -0.1));
-  builder.SetGravity(Vec3(0, 0, -9.81));
-  const Model model = std::move(builder).Build();
-  std::mt19937 rng(5);
-  ExpectSameForwardDynamics(model, RandomBodyState(model, rng), "closed loop");
+  for (const bool moving_frame : {false, true}) {
+    ModelBuilder builder;
+    const Mat3 I = Vec3(0.02, 0.03, 0.01).asDiagonal();
+    const BodyIndex frame =
+        moving_frame ? builder.AddBody(Body("frame", 2.0, Vec3(0.2, 0, 0), I)) : kWorld;
+    const BodyIndex crank = builder.AddBody(Body("crank", 1.0, Vec3(0, 0, 0.1), I));
+    const BodyIndex coupler = builder.AddBody(Body("coupler", 0.5, Vec3(0.2, 0, 0), I));
+    const BodyIndex rocker = builder.AddBody(Body("rocker", 0.8, Vec3(0, 0, 0.15), I));
+    auto add = [&](const std::string& name, const std::string& type, BodyIndex a, BodyIndex b,
+                   const Vec3& p_a, const Vec3& p_b) {
+      JointSpec spec;
+      spec.name = name;
+      spec.type = type;
+      spec.bodies = {a, b};
+      spec.axis = Vec3::UnitY();
+      spec.X_PJ.col(3) = p_a;
+      spec.X_CJ.col(3) = p_b;
+      builder.AddJoint(registry.Create(spec));
+    };
+    if (moving_frame) add("world-frame", "revolute", kWorld, frame, Vec3::Zero(), Vec3::Zero());
+    add("ground-crank", "revolute", frame, crank, Vec3::Zero(), Vec3::Zero());
+    add("crank-coupler", "spherical", crank, coupler, Vec3(0, 0, 0.2), Vec3::Zero());
+    add("coupler-rocker", "spherical", coupler, rocker, Vec3(0.4, 0, 0), Vec3(0, 0, 0.3));
+    add("rocker-ground", "revolute", rocker, frame, Vec3::Zero(), Vec3(0.4, 0, -0.1));
+    builder.SetGravity(Vec3(0, 0, -9.81));
+    const Model model = std::move(builder).Build();
+    std::mt19937 rng(5);
+    ExpectSameForwardDynamics(model, RandomBodyState(model, rng),
+                              moving_frame ? "closed loop on a moving frame" : "closed loop",
+                              /*without_fill=*/!moving_frame);
+  }
 }
 
 // Every shared robot (trees with branches, the panda's mimic coupling row), with a fixed base and
@@ -149,25 +177,29 @@ TEST(SchurFactorization, BothAgreeOnTheSharedRobots) {
 }
 
 // RATTLE's Newton and projections through either factor: the same trajectory to rounding.
-TEST(SchurFactorization, RattleFollowsTheSameTrajectoryWithEither) {
+TEST(SchurFactorization, RattleFollowsTheSameTrajectoryWithEach) {
   std::mt19937 rng(8);
   const auto links = testing::RandomChain(12, {"revolute", "universal", "spherical"}, rng);
   const Model model = testing::BuildChainModel(links, Vec3(0, 0, -9.81));
   const State start = RandomJointState(model, rng);
-  State a = start, b = start;
-  WorkspaceOptions cholmod, simplicial;
-  cholmod.schur_factorization = SchurFactorization::kCholmod;
-  simplicial.schur_factorization = SchurFactorization::kSimplicial;
-  Rattle ra(model, RattleOptions{}, cholmod), rb(model, RattleOptions{}, simplicial);
-  for (int n = 0; n < 200; ++n) {
-    ra.Step(&a, 1e-3);
-    rb.Step(&b, 1e-3);
+  for (const SchurFactorization other :
+       {SchurFactorization::kSimplicial, SchurFactorization::kBlockTree}) {
+    State a = start, b = start;
+    WorkspaceOptions cholmod, options;
+    cholmod.schur_factorization = SchurFactorization::kCholmod;
+    options.schur_factorization = other;
+    Rattle ra(model, RattleOptions{}, cholmod), rb(model, RattleOptions{}, options);
+    ASSERT_EQ(rb.workspace().schur_factorization(), other);
+    for (int n = 0; n < 200; ++n) {
+      ra.Step(&a, 1e-3);
+      rb.Step(&b, 1e-3);
+    }
+    // Rounding differences are amplified by the chain's sensitivity over 0.2 s (a Lyapunov
+    // factor of order e^(λ t) with λ of a few per second): far below 1e-9 still.
+    EXPECT_LE((a.x - b.x).cwiseAbs().maxCoeff(), kAgreement);
+    EXPECT_LE((a.xdot - b.xdot).cwiseAbs().maxCoeff(),
+              kAgreement * (1.0 + a.xdot.cwiseAbs().maxCoeff()));
   }
-  // Rounding differences are amplified by the chain's sensitivity over 0.2 s (a Lyapunov
-  // factor of order e^(λ t) with λ of a few per second): far below 1e-9 still.
-  EXPECT_LE((a.x - b.x).cwiseAbs().maxCoeff(), kAgreement);
-  EXPECT_LE((a.xdot - b.xdot).cwiseAbs().maxCoeff(),
-            kAgreement * (1.0 + a.xdot.cwiseAbs().maxCoeff()));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "orthodyn/core/types.h"
 #include "orthodyn/export.h"
+#include "orthodyn/solvers/block_tree_cholesky.h"
 #include "orthodyn/solvers/cholmod_solver.h"
 #include "orthodyn/solvers/joint_blocks.h"
 #include "orthodyn/solvers/kkt_structure.h"
@@ -19,15 +20,19 @@ namespace orthodyn {
 class Model;
 class JointInputs;
 
-/// Which factorization serves S on the Schur path. Both eliminate in CHOLMOD's fill-reducing
-/// order; they differ in per-call overhead, which dominates on the small, sparse fronts of
-/// articulated robots.
+/// Which factorization serves S on the Schur path. CHOLMOD and SimplicialCholesky eliminate in
+/// CHOLMOD's fill-reducing order, BlockTreeCholesky joint by joint in an order without fill; they
+/// differ in per-call overhead, which dominates on the small, sparse fronts of articulated robots.
 enum class SchurFactorization {
-  /// SimplicialCholesky where CHOLMOD's own analysis would factor simplicially, or S has at most
-  /// kSimplicialMaxRows rows; CHOLMOD (supernodal) otherwise.
+  /// BlockTreeCholesky where the joint graph has an elimination order without fill (trees: every
+  /// robot and chain); else SimplicialCholesky where CHOLMOD's own analysis would factor
+  /// simplicially, or S has at most kSimplicialMaxRows rows; CHOLMOD (supernodal) otherwise.
   kAuto,
   kCholmod,
   kSimplicial,
+  /// BlockTreeCholesky; where the joint graph has no elimination order without fill (a closed
+  /// loop), SimplicialCholesky, which Workspace::schur_factorization() then reports.
+  kBlockTree,
 };
 
 /// Up to this size kAuto takes SimplicialCholesky even where CHOLMOD would go supernodal.
@@ -133,15 +138,16 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// How the reduced system is solved, for reports.
   std::string method() const;
   int num_analyses() const {
-    return cholmod_.num_analyses() + simplicial_.num_analyses() +
+    return cholmod_.num_analyses() + simplicial_.num_analyses() + block_tree_.num_analyses() +
            (passage_ != nullptr ? passage_->num_analyses() : 0);
   }
   int num_factorizations() const {
     return cholmod_.num_factorizations() + simplicial_.num_factorizations() +
+           block_tree_.num_factorizations() +
            (passage_ != nullptr ? passage_->num_factorizations() : 0);
   }
-  /// True when S is factored by SimplicialCholesky rather than CHOLMOD.
-  bool uses_simplicial() const { return use_simplicial_; }
+  /// Which factorization serves S (kCholmod also on the augmented path and without joint rows).
+  SchurFactorization schur_factorization() const { return schur_factorization_; }
   const KktStructure& structure() const { return *structure_; }
   /// Augmented path: the last Solve's ‖K₀z − b‖∞ / (‖K₀‖∞ ‖z‖∞ + ‖b‖∞) on the equilibrated
   /// system when refinement stopped; 0 on the Schur path.
@@ -162,8 +168,9 @@ class ORTHODYN_EXPORT TangentKktSolver {
   const Model* model_;
   std::shared_ptr<const KktStructure> structure_;
   CholmodSolver cholmod_;
-  SimplicialCholesky simplicial_;  // the Schur path's factor when use_simplicial_
-  bool use_simplicial_ = false;
+  SimplicialCholesky simplicial_;  // the Schur path's factor, by schur_factorization_
+  BlockTreeCholesky block_tree_;
+  SchurFactorization schur_factorization_ = SchurFactorization::kCholmod;
   // Per row group, what the per-step passes need, read once from the joints (their num_rows()
   // and bodies() are virtual or indirect): first row, rows, and its bodies' slots in slot_body_
   // (the body index, or −1 for the world).
@@ -252,7 +259,7 @@ class ORTHODYN_EXPORT TangentKktSolver {
   [[noreturn]] void ThrowSingular(const FactorStatus& status, double t) const;
   std::string ElementOfRow(int row) const;
   // tangent_kkt_schur.cc
-  int SchurSize() const { return use_simplicial_ ? simplicial_.size() : cholmod_.size(); }
+  int SchurSize() const;
   double* SchurValues();
   const double* SchurValues() const;
   FactorStatus FillSchur();

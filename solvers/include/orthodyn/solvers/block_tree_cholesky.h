@@ -1,0 +1,72 @@
+#pragma once
+
+#include <vector>
+
+#include "orthodyn/export.h"
+#include "orthodyn/solvers/cholmod_solver.h"
+
+namespace orthodyn {
+
+/// LLᵀ of S block by block, one block per row group (a joint's rows, a compliant element's), for
+/// a group graph that has an elimination order without fill: the joint graph of a tree, where the
+/// groups on one body are a clique and the cliques hang together as the tree does. In that order
+/// (found by maximum cardinality search at Analyze()) L has exactly S's blocks, so each step is a
+/// handful of dense products on a joint's 5 × 5 or 5 × 3 blocks, with the joint's row count known
+/// at compile time for the built-in joints, instead of SimplicialCholesky's entry-by-entry
+/// bookkeeping. Rows keep their numbering: no permutation on the way in or out.
+/// The calls are SimplicialCholesky's (values, Factorize, Solve, PivotsByRow). Allocates nothing
+/// after Analyze(). Not thread-safe: one per Workspace.
+class ORTHODYN_EXPORT BlockTreeCholesky {
+ public:
+  /// Analyses the n × n lower-triangular pattern (CSC, rows sorted) with row r in group
+  /// row_group[r] (each group's rows contiguous). False, keeping nothing, when the groups have no
+  /// elimination order without fill (a closed loop) or a group's rows are not contiguous.
+  bool Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index,
+               const std::vector<int>& row_group);
+  /// The value array of the analysed pattern, in the order of row_index.
+  double* values() { return a_values_.data(); }
+  const double* values() const { return a_values_.data(); }
+  FactorStatus Factorize();
+  /// x = A⁻¹ b with the current factor; b and x have n entries and may alias.
+  [[nodiscard]] FactorStatus Solve(const double* b, double* x);
+  /// L_kk² for each row: the pivots of this elimination order.
+  void PivotsByRow(double* d) const;
+  int size() const { return n_; }
+  int num_analyses() const { return num_analyses_; }
+  int num_factorizations() const { return num_factorizations_; }
+
+ private:
+  struct Block {
+    int offset, rows, cols;
+  };
+  // A later group i of a group k: the block L_ikᵀ (k's rows × i's columns), stored where S_ki was.
+  // A diagonal block holds L_kk⁻¹ once factored (lower part; the upper stays zero).
+  struct Neighbor {
+    int first_row, block;
+  };
+  // S_ab −= L_akᵀᵀ L_bkᵀ for two later groups a, b of k: target block −= W_aᵀ W_b.
+  struct Update {
+    int block_a, block_b, target;
+    bool diagonal;
+  };
+  // Per group, in elimination order: its first row, rows, diagonal block, neighbors and updates.
+  struct Group {
+    int first_row, rows, diagonal_block;
+    int first_neighbor, end_neighbor, first_update, end_update;
+  };
+  int n_ = 0;
+  std::vector<Group> groups_;
+  std::vector<Neighbor> neighbors_;
+  std::vector<Update> updates_;
+  std::vector<Block> blocks_;
+  std::vector<double> storage_;  // every block, column-major
+  std::vector<double> a_values_;
+  std::vector<int> a_to_storage_;
+  bool covers_every_entry_ = false;  // else the blocks are zeroed before the values go in
+  std::vector<double> work_;         // n
+  std::vector<double> scratch_;      // the largest group's rows
+  int num_analyses_ = 0;
+  int num_factorizations_ = 0;
+};
+
+}  // namespace orthodyn

@@ -1,0 +1,364 @@
+#include "orthodyn/solvers/block_tree_cholesky.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <queue>
+#include <unordered_map>
+#include <utility>
+
+#include "orthodyn/core/error.h"
+#include "small_blocks.h"
+
+namespace orthodyn {
+namespace {
+
+std::int64_t PairKey(int a, int b) {
+  return (static_cast<std::int64_t>(std::min(a, b)) << 32) |
+         static_cast<std::uint32_t>(std::max(a, b));
+}
+
+// Maximum cardinality search: visit next the group with most visited neighbours. For a chordal
+// graph the reverse of the visit order eliminates without fill (Tarjan and Yannakakis, 1984).
+std::vector<int> MaximumCardinalityOrder(const std::vector<std::vector<int>>& adjacent) {
+  const auto count = static_cast<int>(adjacent.size());
+  std::vector<int> weight(adjacent.size(), 0);
+  std::vector<char> visited(adjacent.size(), 0);
+  std::priority_queue<std::pair<int, int>> queue;  // (weight, −group): ties go to the first group
+  for (int g = 0; g < count; ++g) queue.emplace(0, -g);
+  std::vector<int> visit;
+  visit.reserve(adjacent.size());
+  while (!queue.empty()) {
+    const auto [w, minus_g] = queue.top();
+    queue.pop();
+    const auto g = static_cast<size_t>(-minus_g);
+    if (visited[g] || w != weight[g]) continue;  // a stale entry
+    visited[g] = 1;
+    visit.push_back(-minus_g);
+    for (const int u : adjacent[g]) {
+      if (visited[static_cast<size_t>(u)]) continue;
+      queue.emplace(++weight[static_cast<size_t>(u)], -u);
+    }
+  }
+  std::reverse(visit.begin(), visit.end());
+  return visit;
+}
+
+// D = L⁻¹ for L the lower Cholesky factor of the m × m block D, in place (lower part read and
+// written): every later use of the diagonal block (the blocks below it, the solves) multiplies by
+// L⁻¹, a dense product, where L itself would need a dependent substitution with a division per
+// row. False at the first pivot that is not positive and finite, with its column and value.
+template <int M>
+bool InvertFactorOfDiagonal(double* D, int m, int* failed_column, double* failed_pivot) {
+  const int rows = M == Eigen::Dynamic ? m : M;
+  for (int c = 0; c < rows; ++c) {
+    double pivot = D[c + rows * c];
+    for (int p = 0; p < c; ++p) pivot -= D[c + rows * p] * D[c + rows * p];
+    if (!(pivot > 0.0) || !std::isfinite(pivot)) {
+      *failed_column = c;
+      *failed_pivot = pivot;
+      return false;
+    }
+    const double l_cc = std::sqrt(pivot);
+    D[c + rows * c] = l_cc;
+    const double inverse = 1.0 / l_cc;
+    for (int r = c + 1; r < rows; ++r) {
+      double value = D[r + rows * c];
+      for (int p = 0; p < c; ++p) value -= D[r + rows * p] * D[c + rows * p];
+      D[r + rows * c] = value * inverse;
+    }
+  }
+  // L⁻¹ column by column, top down: X_cc = 1 / L_cc, X_rc = −(Σ_{c ≤ p < r} L_rp X_pc) / L_rr.
+  // Entry (r, c) is read as L before it is overwritten by X, and the columns right of c, still L,
+  // are what it reads of row r.
+  for (int c = 0; c < rows; ++c) {
+    const double x_cc = 1.0 / D[c + rows * c];
+    for (int r = c + 1; r < rows; ++r) {
+      double sum = D[r + rows * c] * x_cc;
+      for (int p = c + 1; p < r; ++p) sum += D[r + rows * p] * D[p + rows * c];
+      D[r + rows * c] = -sum / D[r + rows * r];
+    }
+    D[c + rows * c] = x_cc;
+  }
+  return true;
+}
+
+// y = X y for the m × m block X (zero above its diagonal, as every diagonal block is), through
+// `scratch` (m entries).
+template <int M>
+void MultiplyInPlace(const double* X, int m, double* y, double* scratch) {
+  const int rows = M == Eigen::Dynamic ? m : M;
+  for (int r = 0; r < rows; ++r) scratch[r] = 0.0;
+  for (int c = 0; c < rows; ++c) {
+    const double y_c = y[c];
+    for (int r = 0; r < rows; ++r) scratch[r] += X[r + rows * c] * y_c;
+  }
+  for (int r = 0; r < rows; ++r) y[r] = scratch[r];
+}
+
+// y = Xᵀ y.
+template <int M>
+void MultiplyTransposedInPlace(const double* X, int m, double* y, double* scratch) {
+  const int rows = M == Eigen::Dynamic ? m : M;
+  for (int c = 0; c < rows; ++c) {
+    double sum = 0.0;
+    for (int r = 0; r < rows; ++r) sum += X[r + rows * c] * y[r];
+    scratch[c] = sum;
+  }
+  for (int r = 0; r < rows; ++r) y[r] = scratch[r];
+}
+
+}  // namespace
+
+bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
+                                const std::vector<int>& row_index,
+                                const std::vector<int>& row_group) {
+  ORTHODYN_DEMAND(static_cast<int>(col_ptr.size()) == n + 1);
+  ORTHODYN_DEMAND(static_cast<int>(row_group.size()) == n);
+  int num_groups = 0;
+  for (const int g : row_group) num_groups = std::max(num_groups, g + 1);
+  const auto G = static_cast<size_t>(num_groups);
+  std::vector<int> first(G, -1), rows(G, 0);
+  for (int r = 0; r < n; ++r) {
+    const auto g = static_cast<size_t>(row_group[static_cast<size_t>(r)]);
+    if (first[g] < 0) first[g] = r;
+    if (first[g] + rows[g] != r) return false;  // not contiguous
+    ++rows[g];
+  }
+
+  std::vector<std::vector<int>> adjacent(G);
+  std::unordered_map<std::int64_t, int> edge_block;
+  for (int c = 0; c < n; ++c) {
+    for (int k = col_ptr[static_cast<size_t>(c)]; k < col_ptr[static_cast<size_t>(c) + 1]; ++k) {
+      const int a = row_group[static_cast<size_t>(row_index[static_cast<size_t>(k)])];
+      const int b = row_group[static_cast<size_t>(c)];
+      if (a != b && edge_block.emplace(PairKey(a, b), -1).second) {
+        adjacent[static_cast<size_t>(a)].push_back(b);
+        adjacent[static_cast<size_t>(b)].push_back(a);
+      }
+    }
+  }
+  const std::vector<int> order = MaximumCardinalityOrder(adjacent);
+  std::vector<int> position(G);
+  for (size_t p = 0; p < G; ++p) position[static_cast<size_t>(order[p])] = static_cast<int>(p);
+
+  // Each group's later neighbours in elimination order, and the blocks laid out in that order:
+  // a group's diagonal block, then its blocks with those neighbours ((its rows) × (theirs)).
+  std::vector<std::vector<int>> later(G);
+  for (size_t g = 0; g < G; ++g) {
+    for (const int u : adjacent[g]) {
+      if (position[static_cast<size_t>(u)] > position[g]) later[g].push_back(u);
+    }
+    std::sort(later[g].begin(), later[g].end(), [&](int a, int b) {
+      return position[static_cast<size_t>(a)] < position[static_cast<size_t>(b)];
+    });
+  }
+  std::vector<Block> blocks;
+  std::vector<int> diagonal_block(G);
+  int storage = 0;
+  auto add_block = [&](int r, int c) {
+    blocks.push_back({storage, r, c});
+    storage += r * c;
+    return static_cast<int>(blocks.size()) - 1;
+  };
+  long needed = 0;  // entries the factorization reads: lower diagonal blocks and the others
+  for (const int k : order) {
+    const auto uk = static_cast<size_t>(k);
+    diagonal_block[uk] = add_block(rows[uk], rows[uk]);
+    needed += static_cast<long>(rows[uk]) * (rows[uk] + 1) / 2;
+    for (const int i : later[uk]) {
+      edge_block[PairKey(k, i)] = add_block(rows[uk], rows[static_cast<size_t>(i)]);
+      needed += static_cast<long>(rows[uk]) * rows[static_cast<size_t>(i)];
+    }
+  }
+  auto find_block = [&](int a, int b) {
+    const auto it = edge_block.find(PairKey(a, b));
+    return it == edge_block.end() ? -1 : it->second;
+  };
+
+  std::vector<Group> groups;
+  std::vector<Neighbor> neighbors;
+  std::vector<Update> updates;
+  for (const int k : order) {
+    const std::vector<int>& after = later[static_cast<size_t>(k)];
+    Group group;
+    group.first_row = first[static_cast<size_t>(k)];
+    group.rows = rows[static_cast<size_t>(k)];
+    group.diagonal_block = diagonal_block[static_cast<size_t>(k)];
+    group.first_neighbor = static_cast<int>(neighbors.size());
+    for (const int i : after)
+      neighbors.push_back({first[static_cast<size_t>(i)], find_block(k, i)});
+    group.end_neighbor = static_cast<int>(neighbors.size());
+    group.first_update = static_cast<int>(updates.size());
+    for (size_t x = 0; x < after.size(); ++x) {
+      for (size_t y = x; y < after.size(); ++y) {
+        const int a = after[x], b = after[y];
+        const int target = a == b ? diagonal_block[static_cast<size_t>(a)] : find_block(a, b);
+        if (target < 0) return false;  // fill: the group graph is not chordal
+        updates.push_back({find_block(k, a), find_block(k, b), target, a == b});
+      }
+    }
+    group.end_update = static_cast<int>(updates.size());
+    groups.push_back(group);
+  }
+
+  std::vector<int> a_to_storage(row_index.size());
+  long covered = 0;
+  for (int c = 0; c < n; ++c) {
+    for (int k = col_ptr[static_cast<size_t>(c)]; k < col_ptr[static_cast<size_t>(c) + 1]; ++k) {
+      const int r = row_index[static_cast<size_t>(k)];
+      const auto gr = static_cast<size_t>(row_group[static_cast<size_t>(r)]);
+      const auto gc = static_cast<size_t>(row_group[static_cast<size_t>(c)]);
+      const int lr = r - first[gr], lc = c - first[gc];
+      int place;
+      if (gr == gc) {
+        const Block& d = blocks[static_cast<size_t>(diagonal_block[gr])];
+        place = d.offset + lr + d.rows * lc;
+      } else {
+        const Block& e =
+            blocks[static_cast<size_t>(find_block(static_cast<int>(gr), static_cast<int>(gc)))];
+        place =
+            position[gr] < position[gc] ? e.offset + lr + e.rows * lc : e.offset + lc + e.rows * lr;
+      }
+      a_to_storage[static_cast<size_t>(k)] = place;
+      ++covered;
+    }
+  }
+
+  n_ = n;
+  groups_ = std::move(groups);
+  neighbors_ = std::move(neighbors);
+  updates_ = std::move(updates);
+  blocks_ = std::move(blocks);
+  storage_.assign(static_cast<size_t>(storage), 0.0);
+  a_values_.assign(row_index.size(), 0.0);
+  a_to_storage_ = std::move(a_to_storage);
+  covers_every_entry_ = covered == needed;
+  work_.assign(static_cast<size_t>(n), 0.0);
+  scratch_.assign(
+      rows.empty() ? 0 : static_cast<size_t>(*std::max_element(rows.begin(), rows.end())), 0.0);
+  ++num_analyses_;
+  return true;
+}
+
+FactorStatus BlockTreeCholesky::Factorize() {
+  ++num_factorizations_;
+  double* __restrict storage = storage_.data();
+  if (!covers_every_entry_) std::fill(storage_.begin(), storage_.end(), 0.0);
+  for (size_t k = 0; k < a_values_.size(); ++k) storage[a_to_storage_[k]] = a_values_[k];
+  FactorStatus status;
+  for (const Group& group : groups_) {
+    bool ok = true;
+    internal::WithRowCount(group.rows, [&](auto fixed_rows) {
+      constexpr int M = decltype(fixed_rows)::value;
+      const int m = group.rows;
+      double* L_inverse = storage + blocks_[static_cast<size_t>(group.diagonal_block)].offset;
+      int failed_column = 0;
+      double failed_pivot = 0.0;
+      if (!InvertFactorOfDiagonal<M>(L_inverse, m, &failed_column, &failed_pivot)) {
+        ok = false;
+        status.ok = false;
+        status.singular = std::isfinite(failed_pivot);
+        status.failed_row = group.first_row + failed_column;
+        status.message = std::isfinite(failed_pivot)
+                             ? "matrix not positive definite"
+                             : fmt::format("pivot {} is not finite", failed_pivot);
+        return;
+      }
+      // L_ikᵀ = L_kk⁻¹ S_ki for each later group i, column by column
+      for (int q = group.first_neighbor; q < group.end_neighbor; ++q) {
+        const Block& w = blocks_[static_cast<size_t>(neighbors_[static_cast<size_t>(q)].block)];
+        for (int c = 0; c < w.cols; ++c) {
+          MultiplyInPlace<M>(L_inverse, m, storage + w.offset + m * c, scratch_.data());
+        }
+      }
+      // S_ab −= L_ak L_bkᵀ for each pair of later groups
+      for (int q = group.first_update; q < group.end_update; ++q) {
+        const Update& u = updates_[static_cast<size_t>(q)];
+        const Block& wa = blocks_[static_cast<size_t>(u.block_a)];
+        const Block& wb = blocks_[static_cast<size_t>(u.block_b)];
+        const Block& t = blocks_[static_cast<size_t>(u.target)];
+        const double* __restrict A = storage + wa.offset;
+        const double* __restrict B = storage + wb.offset;
+        double* __restrict T = storage + t.offset;
+        const int rows = M == Eigen::Dynamic ? m : M;
+        for (int cb = 0; cb < wb.cols; ++cb) {
+          const double* b_col = B + rows * cb;
+          for (int ra = u.diagonal ? cb : 0; ra < wa.cols; ++ra) {
+            const double* a_col = A + rows * ra;
+            double sum = 0.0;
+            for (int r = 0; r < rows; ++r) sum += a_col[r] * b_col[r];
+            T[ra + t.rows * cb] -= sum;
+          }
+        }
+      }
+    });
+    if (!ok) return status;
+  }
+  return status;
+}
+
+FactorStatus BlockTreeCholesky::Solve(const double* b, double* x) {
+  double* __restrict y = work_.data();
+  double* __restrict scratch = scratch_.data();
+  const double* __restrict storage = storage_.data();
+  std::copy(b, b + n_, y);
+  for (const Group& group : groups_) {  // L z = b
+    internal::WithRowCount(group.rows, [&](auto fixed_rows) {
+      constexpr int M = decltype(fixed_rows)::value;
+      const int m = group.rows;
+      const int rows = M == Eigen::Dynamic ? m : M;
+      double* y_k = y + group.first_row;
+      MultiplyInPlace<M>(storage + blocks_[static_cast<size_t>(group.diagonal_block)].offset, m,
+                         y_k, scratch);
+      for (int q = group.first_neighbor; q < group.end_neighbor; ++q) {
+        const Neighbor& nb = neighbors_[static_cast<size_t>(q)];
+        const Block& w = blocks_[static_cast<size_t>(nb.block)];
+        double* y_i = y + nb.first_row;
+        for (int c = 0; c < w.cols; ++c) {
+          const double* column = storage + w.offset + rows * c;
+          double sum = 0.0;
+          for (int r = 0; r < rows; ++r) sum += column[r] * y_k[r];
+          y_i[c] -= sum;
+        }
+      }
+    });
+  }
+  for (auto group = groups_.rbegin(); group != groups_.rend(); ++group) {  // Lᵀ x = z
+    internal::WithRowCount(group->rows, [&](auto fixed_rows) {
+      constexpr int M = decltype(fixed_rows)::value;
+      const int m = group->rows;
+      const int rows = M == Eigen::Dynamic ? m : M;
+      double* y_k = y + group->first_row;
+      for (int q = group->first_neighbor; q < group->end_neighbor; ++q) {
+        const Neighbor& nb = neighbors_[static_cast<size_t>(q)];
+        const Block& w = blocks_[static_cast<size_t>(nb.block)];
+        const double* x_i = y + nb.first_row;
+        for (int c = 0; c < w.cols; ++c) {
+          const double* column = storage + w.offset + rows * c;
+          const double x_c = x_i[c];
+          for (int r = 0; r < rows; ++r) y_k[r] -= column[r] * x_c;
+        }
+      }
+      MultiplyTransposedInPlace<M>(
+          storage + blocks_[static_cast<size_t>(group->diagonal_block)].offset, m, y_k, scratch);
+    });
+  }
+  std::copy(y, y + n_, x);
+  return FactorStatus{};
+}
+
+void BlockTreeCholesky::PivotsByRow(double* d) const {
+  for (const Group& group : groups_) {
+    const double* L_inverse =
+        storage_.data() + blocks_[static_cast<size_t>(group.diagonal_block)].offset;
+    for (int c = 0; c < group.rows; ++c) {
+      const double inverse_l_cc = L_inverse[c + group.rows * c];
+      d[group.first_row + c] = 1.0 / (inverse_l_cc * inverse_l_cc);
+    }
+  }
+}
+
+}  // namespace orthodyn
