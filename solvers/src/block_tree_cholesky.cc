@@ -51,7 +51,8 @@ std::vector<int> MaximumCardinalityOrder(const std::vector<std::vector<int>>& ad
 // L⁻¹, a dense product, where L itself would need a dependent substitution with a division per
 // row. False at the first pivot that is not positive and finite, with its column and value.
 template <int M>
-bool InvertFactorOfDiagonal(double* D, int m, int* failed_column, double* failed_pivot) {
+bool InvertFactorOfDiagonal(double* D, int m, double* inverse_diagonal, int* failed_column,
+                            double* failed_pivot) {
   const int rows = M == Eigen::Dynamic ? m : M;
   for (int c = 0; c < rows; ++c) {
     double pivot = D[c + rows * c];
@@ -61,9 +62,8 @@ bool InvertFactorOfDiagonal(double* D, int m, int* failed_column, double* failed
       *failed_pivot = pivot;
       return false;
     }
-    const double l_cc = std::sqrt(pivot);
-    D[c + rows * c] = l_cc;
-    const double inverse = 1.0 / l_cc;
+    const double inverse = 1.0 / std::sqrt(pivot);
+    inverse_diagonal[c] = inverse;
     for (int r = c + 1; r < rows; ++r) {
       double value = D[r + rows * c];
       for (int p = 0; p < c; ++p) value -= D[r + rows * p] * D[c + rows * p];
@@ -72,13 +72,13 @@ bool InvertFactorOfDiagonal(double* D, int m, int* failed_column, double* failed
   }
   // L⁻¹ column by column, top down: X_cc = 1 / L_cc, X_rc = −(Σ_{c ≤ p < r} L_rp X_pc) / L_rr.
   // Entry (r, c) is read as L before it is overwritten by X, and the columns right of c, still L,
-  // are what it reads of row r.
+  // are what it reads of row r; L's diagonal is only ever needed as its inverse.
   for (int c = 0; c < rows; ++c) {
-    const double x_cc = 1.0 / D[c + rows * c];
+    const double x_cc = inverse_diagonal[c];
     for (int r = c + 1; r < rows; ++r) {
       double sum = D[r + rows * c] * x_cc;
       for (int p = c + 1; p < r; ++p) sum += D[r + rows * p] * D[p + rows * c];
-      D[r + rows * c] = -sum / D[r + rows * r];
+      D[r + rows * c] = -sum * inverse_diagonal[r];
     }
     D[c + rows * c] = x_cc;
   }
@@ -257,7 +257,8 @@ FactorStatus BlockTreeCholesky::Factorize() {
       double* L_inverse = storage + blocks_[static_cast<size_t>(group.diagonal_block)].offset;
       int failed_column = 0;
       double failed_pivot = 0.0;
-      if (!InvertFactorOfDiagonal<M>(L_inverse, m, &failed_column, &failed_pivot)) {
+      if (!InvertFactorOfDiagonal<M>(L_inverse, m, scratch_.data(), &failed_column,
+                                     &failed_pivot)) {
         ok = false;
         status.ok = false;
         status.singular = std::isfinite(failed_pivot);
