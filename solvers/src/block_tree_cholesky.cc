@@ -182,6 +182,7 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
   std::vector<Neighbor> neighbors;
   std::vector<Update> updates;
   for (const int k : order) {
+    if (rows[static_cast<size_t>(k)] == 0) continue;  // a group without rows (a free joint's)
     const std::vector<int>& after = later[static_cast<size_t>(k)];
     Group group;
     group.first_row = first[static_cast<size_t>(k)];

@@ -65,7 +65,8 @@ void ChainSizes(benchmark::internal::Benchmark* b) {
 }
 
 // Chain/ForwardDynamics/N with the Schur complement's factorization as kAuto chooses it, and
-// Chain/ForwardDynamics/{cholmod,simplicial}/N forced either way: where kAuto's rule comes from.
+// Chain/ForwardDynamics/{cholmod,simplicial,block_tree}/N forced each way: where kAuto's rule
+// comes from.
 void BM_ChainForwardDynamicsBy(benchmark::State& bench, SchurFactorization factorization) {
   const Model model = RevoluteChain(static_cast<int>(bench.range(0)));
   const State s = DisplacedChain(model);
@@ -90,6 +91,9 @@ BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, cholmod, SchurFactorization::kCholm
     ->Apply(ChainSizes);
 BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, simplicial, SchurFactorization::kSimplicial)
     ->Name("Chain/ForwardDynamics/simplicial")
+    ->Apply(ChainSizes);
+BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, block_tree, SchurFactorization::kBlockTree)
+    ->Name("Chain/ForwardDynamics/block_tree")
     ->Apply(ChainSizes);
 
 void BM_ChainRattleStep(benchmark::State& bench) {
