@@ -35,16 +35,7 @@ void TangentKktSolver::CheckPivots(FactorStatus* status) {
     if (structure_->num_rows == 0) return;
     // The pivots of Ŝ = L Lᵀ are L_kk² (each ≤ 1, since diag Ŝ = 1).
     Eigen::VectorXd& pivots = mu_rhs_;  // free until the next Solve
-    switch (schur_factorization_) {
-      case SchurFactorization::kBlockTree:
-        block_tree_.PivotsByRow(pivots.data());
-        break;
-      case SchurFactorization::kSimplicial:
-        simplicial_.PivotsByRow(pivots.data());
-        break;
-      default:
-        cholmod_.PivotsByRow(pivots.data());
-    }
+    WithSchurFactor([&](const auto& factor) { factor.PivotsByRow(pivots.data()); });
     Eigen::Index row = 0;
     const double smallest = pivots.minCoeff(&row);
     smallest_schur_pivot_ = smallest;

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <utility>
 
 #include "orthodyn/core/model.h"
 #include "orthodyn/solvers/tangent_kkt_solver.h"
@@ -51,27 +50,10 @@ void ScatterBlockProductAnySize(const double* a, const double* y, int y_stride, 
 // diagonal) gives a pivot size that means the same in every unit system. A row whose diagonal is
 // not positive has no weight at all (its Jacobian row vanishes) and fails here.
 double* TangentKktSolver::SchurValues() {
-  return const_cast<double*>(std::as_const(*this).SchurValues());
+  return WithSchurFactor([](auto& factor) { return factor.values(); });
 }
 const double* TangentKktSolver::SchurValues() const {
-  switch (schur_factorization_) {
-    case SchurFactorization::kBlockTree:
-      return block_tree_.values();
-    case SchurFactorization::kSimplicial:
-      return simplicial_.values();
-    default:
-      return cholmod_.values();
-  }
-}
-int TangentKktSolver::SchurSize() const {
-  switch (schur_factorization_) {
-    case SchurFactorization::kBlockTree:
-      return block_tree_.size();
-    case SchurFactorization::kSimplicial:
-      return simplicial_.size();
-    default:
-      return cholmod_.size();
-  }
+  return WithSchurFactor([](const auto& factor) { return factor.values(); });
 }
 
 FactorStatus TangentKktSolver::FillSchur() {
@@ -180,16 +162,8 @@ void TangentKktSolver::SolveSchurOnce(const Eigen::VectorXd& sigma, Eigen::Vecto
         });
   }
   mu_rhs_.array() *= scale_.array();
-  switch (schur_factorization_) {
-    case SchurFactorization::kBlockTree:
-      CheckSolve(block_tree_.Solve(mu_rhs_.data(), mu->data()));
-      break;
-    case SchurFactorization::kSimplicial:
-      CheckSolve(simplicial_.Solve(mu_rhs_.data(), mu->data()));
-      break;
-    default:
-      CheckSolve(cholmod_.Solve(mu_rhs_.data(), mu->data()));
-  }
+  CheckSolve(
+      WithSchurFactor([&](auto& factor) { return factor.Solve(mu_rhs_.data(), mu->data()); }));
   mu->array() *= scale_.array();
   for (int j = 0; j < structure_->num_groups; ++j) {
     const GroupLayout& group = groups_[static_cast<size_t>(j)];

@@ -386,18 +386,7 @@ FactorStatus TangentKktSolver::FillAndFactor() {
     status = FillSchur();  // equilibrated: a row with a zero diagonal fails here already
     schur_filled_ = status.ok;
   }
-  if (status.ok) {
-    switch (schur_factorization_) {
-      case SchurFactorization::kBlockTree:
-        status = block_tree_.Factorize();
-        break;
-      case SchurFactorization::kSimplicial:
-        status = simplicial_.Factorize();
-        break;
-      default:
-        status = cholmod_.Factorize();
-    }
-  }
+  if (status.ok) status = WithSchurFactor([](auto& factor) { return factor.Factorize(); });
   if (status.ok) CheckPivots(&status);
   return status;
 }

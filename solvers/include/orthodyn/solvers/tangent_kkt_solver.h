@@ -259,7 +259,33 @@ class ORTHODYN_EXPORT TangentKktSolver {
   [[noreturn]] void ThrowSingular(const FactorStatus& status, double t) const;
   std::string ElementOfRow(int row) const;
   // tangent_kkt_schur.cc
-  int SchurSize() const;
+  /// f(factor) for the factorization that serves S (CHOLMOD also on the augmented path): the three
+  /// share their calls (values, Factorize, Solve, PivotsByRow, size).
+  template <typename F>
+  decltype(auto) WithSchurFactor(F&& f) {
+    switch (schur_factorization_) {
+      case SchurFactorization::kBlockTree:
+        return f(block_tree_);
+      case SchurFactorization::kSimplicial:
+        return f(simplicial_);
+      default:
+        return f(cholmod_);
+    }
+  }
+  template <typename F>
+  decltype(auto) WithSchurFactor(F&& f) const {
+    switch (schur_factorization_) {
+      case SchurFactorization::kBlockTree:
+        return f(block_tree_);
+      case SchurFactorization::kSimplicial:
+        return f(simplicial_);
+      default:
+        return f(cholmod_);
+    }
+  }
+  int SchurSize() const {
+    return WithSchurFactor([](const auto& factor) { return factor.size(); });
+  }
   double* SchurValues();
   const double* SchurValues() const;
   FactorStatus FillSchur();
