@@ -1,6 +1,5 @@
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -263,24 +262,21 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// share their calls (values, Factorize, Solve, PivotsByRow, size).
   template <typename F>
   decltype(auto) WithSchurFactor(F&& f) {
-    switch (schur_factorization_) {
-      case SchurFactorization::kBlockTree:
-        return f(block_tree_);
-      case SchurFactorization::kSimplicial:
-        return f(simplicial_);
-      default:
-        return f(cholmod_);
-    }
+    return WithSchurFactorOf(*this, f);
   }
   template <typename F>
   decltype(auto) WithSchurFactor(F&& f) const {
-    switch (schur_factorization_) {
+    return WithSchurFactorOf(*this, f);
+  }
+  template <typename Self, typename F>
+  static decltype(auto) WithSchurFactorOf(Self& self, F& f) {
+    switch (self.schur_factorization_) {
       case SchurFactorization::kBlockTree:
-        return f(block_tree_);
+        return f(self.block_tree_);
       case SchurFactorization::kSimplicial:
-        return f(simplicial_);
+        return f(self.simplicial_);
       default:
-        return f(cholmod_);
+        return f(self.cholmod_);
     }
   }
   int SchurSize() const {
