@@ -206,7 +206,6 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
   }
 
   std::vector<int> a_to_storage(row_index.size());
-  long covered = 0;
   for (int c = 0; c < n; ++c) {
     for (int k = col_ptr[static_cast<size_t>(c)]; k < col_ptr[static_cast<size_t>(c) + 1]; ++k) {
       const int r = row_index[static_cast<size_t>(k)];
@@ -224,7 +223,6 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
             position[gr] < position[gc] ? e.offset + lr + e.rows * lc : e.offset + lc + e.rows * lr;
       }
       a_to_storage[static_cast<size_t>(k)] = place;
-      ++covered;
     }
   }
 
@@ -236,7 +234,7 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
   storage_.assign(static_cast<size_t>(storage), 0.0);
   a_values_.assign(row_index.size(), 0.0);
   a_to_storage_ = std::move(a_to_storage);
-  covers_every_entry_ = covered == needed;
+  covers_every_entry_ = static_cast<long>(row_index.size()) == needed;  // each entry one place
   work_.assign(static_cast<size_t>(n), 0.0);
   scratch_.assign(
       rows.empty() ? 0 : static_cast<size_t>(*std::max_element(rows.begin(), rows.end())), 0.0);
@@ -251,7 +249,6 @@ FactorStatus BlockTreeCholesky::Factorize() {
   for (size_t k = 0; k < a_values_.size(); ++k) storage[a_to_storage_[k]] = a_values_[k];
   FactorStatus status;
   for (const Group& group : groups_) {
-    bool ok = true;
     internal::WithRowCount(group.rows, [&](auto fixed_rows) {
       constexpr int M = decltype(fixed_rows)::value;
       const int m = group.rows;
@@ -260,7 +257,6 @@ FactorStatus BlockTreeCholesky::Factorize() {
       double failed_pivot = 0.0;
       if (!InvertFactorOfDiagonal<M>(L_inverse, m, scratch_.data(), &failed_column,
                                      &failed_pivot)) {
-        ok = false;
         status.ok = false;
         status.singular = std::isfinite(failed_pivot);
         status.failed_row = group.first_row + failed_column;
@@ -297,7 +293,7 @@ FactorStatus BlockTreeCholesky::Factorize() {
         }
       }
     });
-    if (!ok) return status;
+    if (!status.ok) return status;
   }
   return status;
 }

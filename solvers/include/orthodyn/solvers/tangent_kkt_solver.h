@@ -63,8 +63,8 @@ inline constexpr int kSimplicialMaxRows = 1000;
 /// tangent part T ν (Ẋ = [R j(ω) | R v]) and a normal part [R S | 0] (S symmetric) that the body's
 /// own orthonormality rows fix; what remains is S = A M₆⁻¹ Aᵀ over the joint rows, A = G T, with
 /// M₆ the body's 6×6 tangent inertia (positive definite whenever J_G ≻ 0 and m > 0, also when N is
-/// indefinite). S is factored by CHOLMOD: analysed once at construction, factored once per
-/// Factorize(), and the factor serves every Solve() until the next Factorize().
+/// indefinite). S is factored (SchurFactorization): analysed once at construction, factored once
+/// per Factorize(), and the factor serves every Solve() until the next Factorize().
 ///
 /// R̄ is orthonormal only to Newton tolerance, so the split uses Q = R̄⁻ᵀ for the rotational
 /// directions: δR = Q j(ω) is exactly in the null space of the orthonormality rows at R̄, and

@@ -58,8 +58,8 @@ class ORTHODYN_EXPORT Workspace {
   /// quasi-definite LDLT (simplicial)", ...), for reports.
   std::string solver_method() const;
   /// The factorization the joint rows' Schur complement actually got: kCholmod, kSimplicial or
-  /// kBlockTree (kAuto resolved by size), kCholmod also on the augmented path and without joint
-  /// rows.
+  /// kBlockTree (kAuto resolved by the joint graph and size), kCholmod also on the augmented path
+  /// and without joint rows.
   SchurFactorization schur_factorization() const;
   /// The redundant joint rows found at this Workspace's first factorization (redundant_rows.h),
   /// or found again where the rank rose since (TangentKktSolver::num_redundancy_detections()).
