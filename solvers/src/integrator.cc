@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "check_sizes.h"
@@ -85,7 +86,13 @@ void Integrator::ProjectInitialState(State* state) {
     // A reflection stays one under the orthonormality rows: CheckState refuses it.
     if (!(state->R(BodyIndex(b)).determinant() > 0.0)) return;
   }
-  Workspace ws(model);
+  Workspace* own = ProjectionWorkspace();
+  std::optional<Workspace> temporary;
+  if (own == nullptr || own->scratch().kkt.structure().compliant_rows) {
+    temporary.emplace(model);
+    own = &*temporary;
+  }
+  Workspace& ws = *own;
   internal::SolverScratch& w = ws.scratch();
   w.inputs.Bind(state->x, nullptr, state->t, &state->reference_positions);
   CalcOrthonormalityResiduals(state->x, w.phi_orth);

@@ -79,6 +79,7 @@ class ORTHODYN_EXPORT Dopri5 final : public Integrator {
   enum class Outcome { kAccepted, kErrorTooLarge, kFailed };
 
   void BeginRun(const State& state) override;
+  Workspace* ProjectionWorkspace() override { return &ws_; }
   bool TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
                StepFailure* failure) override;
   double ControlledStep(State* state, double h, double h_min,

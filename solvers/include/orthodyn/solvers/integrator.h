@@ -14,6 +14,7 @@ namespace orthodyn {
 
 class Model;
 struct State;
+class Workspace;
 
 /// Step-size policy shared by every integrator (DESIGN §4, "step rejection").
 struct IntegratorOptions {
@@ -114,6 +115,11 @@ class ORTHODYN_EXPORT Integrator {
                        StepFailure* failure) = 0;
   /// Called before the first step of a run (after the state's sizes were checked).
   virtual void BeginRun(const State& state);
+  /// The integrator's own Workspace, for the initial projection to factor in (so that the first
+  /// step finds its factor there), or nullptr for a temporary one, whose set-up costs as much as
+  /// the integrator's at every run's start. A Workspace with compliant rows is not used: the
+  /// projection holds the joint rows alone.
+  virtual Workspace* ProjectionWorkspace() { return nullptr; }
   /// The energy at the start of a run, when `track` (an output, computed only when asked).
   void StartEnergyTracking(const State& state, bool track);
   /// A step ended at `state`: counts it, and records its residuals and, when tracked, the

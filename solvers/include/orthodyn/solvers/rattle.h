@@ -111,6 +111,7 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
 
  private:
   void BeginRun(const State& state) override;
+  Workspace* ProjectionWorkspace() override { return &ws_; }
   /// One RATTLE step; false, with the state untouched, when it fails.
   bool TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
                StepFailure* failure) override;
