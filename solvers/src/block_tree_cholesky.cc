@@ -85,29 +85,49 @@ bool InvertFactorOfDiagonal(double* D, int m, double* inverse_diagonal, int* fai
   return true;
 }
 
-// y = X y for the m × m block X (zero above its diagonal, as every diagonal block is), through
-// `scratch` (m entries).
+// The m entries a kernel accumulates in: on the stack (registers, once unrolled) for a fixed m,
+// where sums through memory the compiler cannot prove unaliased would be stored and reloaded per
+// term; `scratch` (m entries) otherwise.
+template <int M>
+struct Accumulator {
+  double values[M];
+  explicit Accumulator(double* /*scratch*/) {}
+  double* data() { return values; }
+};
+template <>
+struct Accumulator<Eigen::Dynamic> {
+  double* scratch;
+  explicit Accumulator(double* s) : scratch(s) {}
+  double* data() { return scratch; }
+};
+
+// y = X y for the m × m block X (zero above its diagonal, as every diagonal block is: the full
+// product, unrolled, is faster than skipping the zeros).
 template <int M>
 void MultiplyInPlace(const double* X, int m, double* y, double* scratch) {
   const int rows = M == Eigen::Dynamic ? m : M;
-  for (int r = 0; r < rows; ++r) scratch[r] = 0.0;
+  Accumulator<M> accumulator(scratch);
+  double* sum = accumulator.data();
+  for (int r = 0; r < rows; ++r) sum[r] = 0.0;
   for (int c = 0; c < rows; ++c) {
     const double y_c = y[c];
-    for (int r = 0; r < rows; ++r) scratch[r] += X[r + rows * c] * y_c;
+    for (int r = 0; r < rows; ++r) sum[r] += X[r + rows * c] * y_c;
   }
-  for (int r = 0; r < rows; ++r) y[r] = scratch[r];
+  for (int r = 0; r < rows; ++r) y[r] = sum[r];
 }
 
 // y = Xᵀ y.
 template <int M>
 void MultiplyTransposedInPlace(const double* X, int m, double* y, double* scratch) {
   const int rows = M == Eigen::Dynamic ? m : M;
+  Accumulator<M> accumulator(scratch);
+  double* sum = accumulator.data();
   for (int c = 0; c < rows; ++c) {
-    double sum = 0.0;
-    for (int r = 0; r < rows; ++r) sum += X[r + rows * c] * y[r];
-    scratch[c] = sum;
+    double dot = 0.0;
+    for (int r = 0; r < rows; ++r) dot += X[r + rows * c] * y[r];
+    sum[c] = dot;
   }
-  for (int r = 0; r < rows; ++r) y[r] = scratch[r];
+  for (int r = 0; r < rows; ++r) y[r] = sum[r];
 }
 
 }  // namespace
@@ -330,6 +350,9 @@ FactorStatus BlockTreeCholesky::Solve(const double* b, double* x) {
       const int m = group->rows;
       const int rows = M == Eigen::Dynamic ? m : M;
       double* y_k = y + group->first_row;
+      Accumulator<M> accumulator(scratch);
+      double* sum = accumulator.data();
+      for (int r = 0; r < rows; ++r) sum[r] = y_k[r];
       for (int q = group->first_neighbor; q < group->end_neighbor; ++q) {
         const Neighbor& nb = neighbors_[static_cast<size_t>(q)];
         const Block& w = blocks_[static_cast<size_t>(nb.block)];
@@ -337,9 +360,10 @@ FactorStatus BlockTreeCholesky::Solve(const double* b, double* x) {
         for (int c = 0; c < w.cols; ++c) {
           const double* column = storage + w.offset + rows * c;
           const double x_c = x_i[c];
-          for (int r = 0; r < rows; ++r) y_k[r] -= column[r] * x_c;
+          for (int r = 0; r < rows; ++r) sum[r] -= column[r] * x_c;
         }
       }
+      for (int r = 0; r < rows; ++r) y_k[r] = sum[r];
       MultiplyTransposedInPlace<M>(
           storage + blocks_[static_cast<size_t>(group->diagonal_block)].offset, m, y_k, scratch);
     });

@@ -47,27 +47,43 @@ inline void ForEachBodySlot(int rows, const int* slot_body, int num_slots, F&& f
   });
 }
 
-/// out[0 .. m) −= B v for the column-major m × K block B (M = m, or Eigen::Dynamic).
+/// out[0 .. m) −= B v for the column-major m × K block B (M = m, or Eigen::Dynamic). With M fixed
+/// the sums stay in registers: through `out` itself each term would be a store and a reload,
+/// since the compiler cannot rule out that out aliases B.
 template <int M, int K>
 inline void SubtractBlockTimes(const double* B, int m, const double* v, double* out) {
-  const int rows = M == Eigen::Dynamic ? m : M;
-  for (int k = 0; k < K; ++k) {
-    const double vk = v[k];
-    const double* column = B + static_cast<std::ptrdiff_t>(rows) * k;
-    for (int r = 0; r < rows; ++r) out[r] -= column[r] * vk;
+  if constexpr (M == Eigen::Dynamic) {
+    for (int k = 0; k < K; ++k) {
+      const double vk = v[k];
+      const double* column = B + static_cast<std::ptrdiff_t>(m) * k;
+      for (int r = 0; r < m; ++r) out[r] -= column[r] * vk;
+    }
+  } else {
+    double sum[M];
+    for (int r = 0; r < M; ++r) sum[r] = out[r];
+    for (int k = 0; k < K; ++k) {
+      const double vk = v[k];
+      const double* column = B + static_cast<std::ptrdiff_t>(M) * k;
+      for (int r = 0; r < M; ++r) sum[r] -= column[r] * vk;
+    }
+    for (int r = 0; r < M; ++r) out[r] = sum[r];
   }
 }
 
-/// out[0 .. K) += B w for the K × m block B whose columns are `stride` apart.
+/// out[0 .. K) += B w for the K × m block B whose columns are `stride` apart (sums in registers,
+/// as above).
 template <int M, int K>
 inline void AddBlockTimes(const double* B, std::ptrdiff_t stride, int m, const double* w,
                           double* out) {
   const int cols = M == Eigen::Dynamic ? m : M;
+  double sum[K];
+  for (int k = 0; k < K; ++k) sum[k] = out[k];
   for (int c = 0; c < cols; ++c) {
     const double wc = w[c];
     const double* column = B + stride * c;
-    for (int k = 0; k < K; ++k) out[k] += column[k] * wc;
+    for (int k = 0; k < K; ++k) sum[k] += column[k] * wc;
   }
+  for (int k = 0; k < K; ++k) out[k] = sum[k];
 }
 
 /// out[0 .. K) += Bᵀ w for the column-major m × K block B.

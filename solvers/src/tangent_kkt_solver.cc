@@ -117,18 +117,28 @@ void MultiplyJointBlocks(const std::vector<Layout>& groups, const std::vector<in
     double* out_j = out.data() + (group.offset - first_row);
     const double* G_j = G[static_cast<size_t>(j)].data();
     std::fill_n(out_j, group.rows, 0.0);
-    internal::ForEachBodySlot(group.rows, slot_body.data() + group.first_slot, group.num_slots,
-                              [&](auto fixed_rows, int k, int b) {
-                                constexpr int kRows = decltype(fixed_rows)::value;
-                                const int m = kRows == Eigen::Dynamic ? group.rows : kRows;
-                                const double* block =
-                                    G_j + static_cast<std::ptrdiff_t>(m) * kBodyCoords * k;
-                                const double* v_b = v.data() + kBodyCoords * b;
-                                for (int c = 0; c < kBodyCoords; ++c) {
-                                  const double* column = block + static_cast<std::ptrdiff_t>(m) * c;
-                                  for (int r = 0; r < m; ++r) out_j[r] += term(column[r], v_b[c]);
-                                }
-                              });
+    internal::ForEachBodySlot(
+        group.rows, slot_body.data() + group.first_slot, group.num_slots,
+        [&](auto fixed_rows, int k, int b) {
+          constexpr int kRows = decltype(fixed_rows)::value;
+          const int m = kRows == Eigen::Dynamic ? group.rows : kRows;
+          const double* block = G_j + static_cast<std::ptrdiff_t>(m) * kBodyCoords * k;
+          const double* v_b = v.data() + kBodyCoords * b;
+          if constexpr (kRows == Eigen::Dynamic) {
+            for (int c = 0; c < kBodyCoords; ++c) {
+              const double* column = block + static_cast<std::ptrdiff_t>(m) * c;
+              for (int r = 0; r < m; ++r) out_j[r] += term(column[r], v_b[c]);
+            }
+          } else {  // the sums in registers (small_blocks.h)
+            double sum[kRows];
+            for (int r = 0; r < kRows; ++r) sum[r] = out_j[r];
+            for (int c = 0; c < kBodyCoords; ++c) {
+              const double* column = block + kRows * c;
+              for (int r = 0; r < kRows; ++r) sum[r] += term(column[r], v_b[c]);
+            }
+            for (int r = 0; r < kRows; ++r) out_j[r] = sum[r];
+          }
+        });
   }
 }
 
@@ -435,7 +445,9 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
     nu_[static_cast<size_t>(b)] = ProjectOnTangent(Z, Q, R);
   }
 
-  // Joint rows: A ν = σ = s − G · (normal part).
+  // Joint rows: A ν = σ = s − G · (normal part). The normal part moves R alone, so only G's
+  // first nine columns (those of vec R) meet it.
+  constexpr int kRotationCoords = 9;
   sigma_ = s_joint.head(structure_->num_rows);
   for (int j = 0; j < structure_->num_groups; ++j) {
     const GroupLayout& group = groups_[static_cast<size_t>(j)];
@@ -444,7 +456,7 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
     internal::ForEachBodySlot(
         group.rows, slot_body_.data() + group.first_slot, group.num_slots,
         [&](auto fixed_rows, int k, int b) {
-          internal::SubtractBlockTimes<decltype(fixed_rows)::value, kBodyCoords>(
+          internal::SubtractBlockTimes<decltype(fixed_rows)::value, kRotationCoords>(
               G_j + static_cast<std::ptrdiff_t>(group.rows) * kBodyCoords * k, group.rows,
               normal_[static_cast<size_t>(b)].data(), sigma);
         });
