@@ -162,6 +162,18 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   normal_.assign(static_cast<size_t>(nb), Mat34::Zero());
   nu_.assign(static_cast<size_t>(nb), Vec6::Zero());
   residual_.assign(static_cast<size_t>(nb), Mat34::Zero());
+  size_t entries = 0, slots = 0;  // of G (m × 12 k per joint; A and Y are half of it)
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const Joint& joint = model.row_group(j);
+    entries += static_cast<size_t>(joint.num_rows()) * kBodyCoords * joint.bodies().size();
+    slots += joint.bodies().size();
+  }
+  const auto num_groups = static_cast<size_t>(structure_->num_groups);
+  groups_.reserve(num_groups);
+  slot_body_.reserve(slots);
+  G_.Reserve(num_groups, entries);
+  A_.Reserve(num_groups, entries / 2);
+  Y_.Reserve(num_groups, entries / 2);
   for (int j = 0; j < structure_->num_groups; ++j) {
     const Joint& joint = model.row_group(j);
     const int m = joint.num_rows();

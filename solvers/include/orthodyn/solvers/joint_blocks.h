@@ -10,6 +10,15 @@ namespace orthodyn {
 /// visiting a heap allocation per joint, which is what keeps the cost per body flat on long chains.
 class JointBlocks {
  public:
+  /// Room for `blocks` blocks of `entries` entries in all, so that adding them allocates exactly
+  /// that: a growing array would keep up to twice its size (a third of a long chain's solver
+  /// memory was that slack).
+  void Reserve(size_t blocks, size_t entries) {
+    offset_.reserve(blocks);
+    rows_.reserve(blocks);
+    cols_.reserve(blocks);
+    storage_.reserve(entries);
+  }
   /// Appends joint j's block, zero-filled (j = the number of blocks added so far).
   void Add(Eigen::Index rows, Eigen::Index cols) {
     offset_.push_back(static_cast<Eigen::Index>(storage_.size()));
