@@ -2,6 +2,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
 #include "orthodyn/solvers/forward_dynamics.h"
@@ -96,10 +98,17 @@ BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, block_tree, SchurFactorization::kBl
     ->Name("Chain/ForwardDynamics/block_tree")
     ->Apply(ChainSizes);
 
+// The first step of a run also checks the initial state against the constraints (one
+// factorization, which that step then reuses); it is timed apart, as first_step_time, so that
+// at 10⁵ bodies, where a run has few iterations, the median is the cost of a step.
 void BM_ChainRattleStep(benchmark::State& bench) {
   const Model model = RevoluteChain(static_cast<int>(bench.range(0)));
   State s = DisplacedChain(model);
   Rattle rattle(model);
+  const auto first_start = std::chrono::steady_clock::now();
+  rattle.Step(&s, 1e-3);
+  bench.counters["first_step_time"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - first_start).count();
   for (auto _ : bench) {
     rattle.Step(&s, 1e-3);
     benchmark::DoNotOptimize(s.x.data());
