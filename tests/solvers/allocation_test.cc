@@ -20,6 +20,7 @@
 #include "orthodyn/solvers/generalized_alpha.h"
 #include "orthodyn/solvers/rattle.h"
 #include "orthodyn/solvers/workspace.h"
+#include "testing/revolute_chain.h"
 
 namespace {
 std::atomic<long> allocations{0};
@@ -155,6 +156,29 @@ TEST_P(AllocationByFactorization, RattleStepsAndForwardDynamicsAllocateNothing) 
   for (int n = 0; n < 20; ++n) CalcForwardDynamics(model, s, &ws);
   EXPECT_EQ(HeapAllocations() - before, 0);
   EXPECT_GT(rattle.stats().steps, 200);
+}
+
+// A run's first step checks the initial state against the constraints with one factorization.
+// It factors in the integrator's own Workspace (without compliant rows, whose rows the check must
+// not hold), not in another one set up for it at the cost of the integrator's construction (2 s
+// at 10⁵ bodies); the step then reuses that factor.
+TEST_P(AllocationByFactorization, RattleFirstStepOnTheConstraintsAllocatesNothing) {
+  if (GetParam() == SchurFactorization::kCholmod) {
+    GTEST_SKIP() << "CHOLMOD sizes its own workspaces at its first numeric factorization";
+  }
+  const Model model = testing::RevoluteChain(8);
+  State s = testing::DisplacedChain(model);
+  WorkspaceOptions options;
+  options.schur_factorization = GetParam();
+  Rattle rattle(model, RattleOptions{}, options);
+  ASSERT_EQ(rattle.workspace().schur_factorization(), GetParam());
+  const int factorizations = rattle.workspace().num_numeric_factorizations();
+  const long before = HeapAllocations();
+  rattle.Step(&s, 1e-3);
+  EXPECT_EQ(HeapAllocations() - before, 0);
+  EXPECT_EQ(rattle.stats().initial_position_correction, 0.0);  // the check found nothing to do
+  // one for the check and the start of the step, one at its end
+  EXPECT_EQ(rattle.workspace().num_numeric_factorizations() - factorizations, 2);
 }
 
 // Generalized-α's Newton iteration factors at every iterate and keeps its acceleration history in
