@@ -185,8 +185,8 @@ Model ModelBuilder::Build() && {
     Body& body = model.bodies_[static_cast<size_t>(b)];
     if (body.is_particle() && !AnyRowTurns(model, BodyIndex(b))) body.LetTurnFreely();
   }
-  // The builder grew the arrays by doubling; a Model is never added to, so the slack (up to the
-  // arrays' own size, a third of a long chain's Model) goes now.
+  // The builder grew the arrays by doubling; a Model is never added to, so their slack (up to
+  // what they hold) goes now.
   model.bodies_.shrink_to_fit();
   model.joints_.shrink_to_fit();
   Model built = std::move(*model_);

@@ -85,29 +85,12 @@ bool InvertFactorOfDiagonal(double* D, int m, double* inverse_diagonal, int* fai
   return true;
 }
 
-// The m entries a kernel accumulates in: on the stack (registers, once unrolled) for a fixed m,
-// where sums through memory the compiler cannot prove unaliased would be stored and reloaded per
-// term; `scratch` (m entries) otherwise.
-template <int M>
-struct Accumulator {
-  double values[M];
-  explicit Accumulator(double* /*scratch*/) {}
-  double* data() { return values; }
-};
-template <>
-struct Accumulator<Eigen::Dynamic> {
-  double* scratch;
-  explicit Accumulator(double* s) : scratch(s) {}
-  double* data() { return scratch; }
-};
-
 // y = X y for the m × m block X (zero above its diagonal, as every diagonal block is: the full
 // product, unrolled, is faster than skipping the zeros).
 template <int M>
 void MultiplyInPlace(const double* X, int m, double* y, double* scratch) {
   const int rows = M == Eigen::Dynamic ? m : M;
-  Accumulator<M> accumulator(scratch);
-  double* sum = accumulator.data();
+  internal::Sums<M> sum(scratch);
   for (int r = 0; r < rows; ++r) sum[r] = 0.0;
   for (int c = 0; c < rows; ++c) {
     const double y_c = y[c];
@@ -120,8 +103,7 @@ void MultiplyInPlace(const double* X, int m, double* y, double* scratch) {
 template <int M>
 void MultiplyTransposedInPlace(const double* X, int m, double* y, double* scratch) {
   const int rows = M == Eigen::Dynamic ? m : M;
-  Accumulator<M> accumulator(scratch);
-  double* sum = accumulator.data();
+  internal::Sums<M> sum(scratch);
   for (int c = 0; c < rows; ++c) {
     double dot = 0.0;
     for (int r = 0; r < rows; ++r) dot += X[r + rows * c] * y[r];
@@ -350,8 +332,7 @@ FactorStatus BlockTreeCholesky::Solve(const double* b, double* x) {
       const int m = group->rows;
       const int rows = M == Eigen::Dynamic ? m : M;
       double* y_k = y + group->first_row;
-      Accumulator<M> accumulator(scratch);
-      double* sum = accumulator.data();
+      internal::Sums<M> sum(scratch);
       for (int r = 0; r < rows; ++r) sum[r] = y_k[r];
       for (int q = group->first_neighbor; q < group->end_neighbor; ++q) {
         const Neighbor& nb = neighbors_[static_cast<size_t>(q)];

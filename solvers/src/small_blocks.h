@@ -47,31 +47,39 @@ inline void ForEachBodySlot(int rows, const int* slot_body, int num_slots, F&& f
   });
 }
 
-/// out[0 .. m) −= B v for the column-major m × K block B (M = m, or Eigen::Dynamic). With M fixed
-/// the sums stay in registers: through `out` itself each term would be a store and a reload,
-/// since the compiler cannot rule out that out aliases B.
+/// The m running sums of a kernel over a block of m rows: on the stack (registers, once unrolled)
+/// for a fixed M, since sums kept in the output the compiler cannot prove unaliased with the
+/// block are stored and reloaded at every term; for M = Eigen::Dynamic in `memory` itself (the
+/// output, or scratch of m entries).
+template <int M>
+struct Sums {
+  double value[M];
+  explicit Sums(double* /*memory*/) {}
+  double& operator[](int r) { return value[r]; }
+};
+template <>
+struct Sums<Eigen::Dynamic> {
+  double* value;
+  explicit Sums(double* memory) : value(memory) {}
+  double& operator[](int r) { return value[r]; }
+};
+
+/// out[0 .. m) −= B v for the column-major m × K block B (M = m, or Eigen::Dynamic).
 template <int M, int K>
 inline void SubtractBlockTimes(const double* B, int m, const double* v, double* out) {
-  if constexpr (M == Eigen::Dynamic) {
-    for (int k = 0; k < K; ++k) {
-      const double vk = v[k];
-      const double* column = B + static_cast<std::ptrdiff_t>(m) * k;
-      for (int r = 0; r < m; ++r) out[r] -= column[r] * vk;
-    }
-  } else {
-    double sum[M];
-    for (int r = 0; r < M; ++r) sum[r] = out[r];
-    for (int k = 0; k < K; ++k) {
-      const double vk = v[k];
-      const double* column = B + static_cast<std::ptrdiff_t>(M) * k;
-      for (int r = 0; r < M; ++r) sum[r] -= column[r] * vk;
-    }
-    for (int r = 0; r < M; ++r) out[r] = sum[r];
+  const int rows = M == Eigen::Dynamic ? m : M;
+  Sums<M> sum(out);
+  for (int r = 0; r < rows; ++r) sum[r] = out[r];
+  for (int k = 0; k < K; ++k) {
+    const double vk = v[k];
+    const double* column = B + static_cast<std::ptrdiff_t>(rows) * k;
+    for (int r = 0; r < rows; ++r) sum[r] -= column[r] * vk;
   }
+  for (int r = 0; r < rows; ++r) out[r] = sum[r];
 }
 
-/// out[0 .. K) += B w for the K × m block B whose columns are `stride` apart (sums in registers,
-/// as above).
+/// out[0 .. K) += B w for the K × m block B whose columns are `stride` apart (the sums on the
+/// stack, as in Sums).
 template <int M, int K>
 inline void AddBlockTimes(const double* B, std::ptrdiff_t stride, int m, const double* w,
                           double* out) {

@@ -117,28 +117,21 @@ void MultiplyJointBlocks(const std::vector<Layout>& groups, const std::vector<in
     double* out_j = out.data() + (group.offset - first_row);
     const double* G_j = G[static_cast<size_t>(j)].data();
     std::fill_n(out_j, group.rows, 0.0);
-    internal::ForEachBodySlot(
-        group.rows, slot_body.data() + group.first_slot, group.num_slots,
-        [&](auto fixed_rows, int k, int b) {
-          constexpr int kRows = decltype(fixed_rows)::value;
-          const int m = kRows == Eigen::Dynamic ? group.rows : kRows;
-          const double* block = G_j + static_cast<std::ptrdiff_t>(m) * kBodyCoords * k;
-          const double* v_b = v.data() + kBodyCoords * b;
-          if constexpr (kRows == Eigen::Dynamic) {
-            for (int c = 0; c < kBodyCoords; ++c) {
-              const double* column = block + static_cast<std::ptrdiff_t>(m) * c;
-              for (int r = 0; r < m; ++r) out_j[r] += term(column[r], v_b[c]);
-            }
-          } else {  // the sums in registers (small_blocks.h)
-            double sum[kRows];
-            for (int r = 0; r < kRows; ++r) sum[r] = out_j[r];
-            for (int c = 0; c < kBodyCoords; ++c) {
-              const double* column = block + kRows * c;
-              for (int r = 0; r < kRows; ++r) sum[r] += term(column[r], v_b[c]);
-            }
-            for (int r = 0; r < kRows; ++r) out_j[r] = sum[r];
-          }
-        });
+    internal::ForEachBodySlot(group.rows, slot_body.data() + group.first_slot, group.num_slots,
+                              [&](auto fixed_rows, int k, int b) {
+                                constexpr int kRows = decltype(fixed_rows)::value;
+                                const int m = kRows == Eigen::Dynamic ? group.rows : kRows;
+                                const double* block =
+                                    G_j + static_cast<std::ptrdiff_t>(m) * kBodyCoords * k;
+                                const double* v_b = v.data() + kBodyCoords * b;
+                                internal::Sums<kRows> sum(out_j);
+                                for (int r = 0; r < m; ++r) sum[r] = out_j[r];
+                                for (int c = 0; c < kBodyCoords; ++c) {
+                                  const double* column = block + static_cast<std::ptrdiff_t>(m) * c;
+                                  for (int r = 0; r < m; ++r) sum[r] += term(column[r], v_b[c]);
+                                }
+                                for (int r = 0; r < m; ++r) out_j[r] = sum[r];
+                              });
   }
 }
 

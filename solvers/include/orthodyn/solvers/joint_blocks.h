@@ -11,8 +11,7 @@ namespace orthodyn {
 class JointBlocks {
  public:
   /// Room for `blocks` blocks of `entries` entries in all, so that adding them allocates exactly
-  /// that: a growing array would keep up to twice its size (a third of a long chain's solver
-  /// memory was that slack).
+  /// that, where a growing array keeps up to twice what it holds.
   void Reserve(size_t blocks, size_t entries) {
     offset_.reserve(blocks);
     rows_.reserve(blocks);
