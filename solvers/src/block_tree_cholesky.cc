@@ -62,7 +62,9 @@ bool InvertFactorOfDiagonal(double* D, int m, double* inverse_diagonal, int* fai
       *failed_pivot = pivot;
       return false;
     }
-    const double inverse = 1.0 / std::sqrt(pivot);
+    // √p and 1/p do not depend on each other: the next column waits for one of them, not for
+    // a square root and then a division (the pivots of a chain are one dependent sequence).
+    const double inverse = std::sqrt(pivot) * (1.0 / pivot);
     inverse_diagonal[c] = inverse;
     for (int r = c + 1; r < rows; ++r) {
       double value = D[r + rows * c];
@@ -165,14 +167,11 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
     storage += r * c;
     return static_cast<int>(blocks.size()) - 1;
   };
-  long needed = 0;  // entries the factorization reads: lower diagonal blocks and the others
   for (const int k : order) {
     const auto uk = static_cast<size_t>(k);
     diagonal_block[uk] = add_block(rows[uk], rows[uk]);
-    needed += static_cast<long>(rows[uk]) * (rows[uk] + 1) / 2;
     for (const int i : later[uk]) {
       edge_block[PairKey(k, i)] = add_block(rows[uk], rows[static_cast<size_t>(i)]);
-      needed += static_cast<long>(rows[uk]) * rows[static_cast<size_t>(i)];
     }
   }
   auto find_block = [&](int a, int b) {
@@ -234,9 +233,7 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
   updates_ = std::move(updates);
   blocks_ = std::move(blocks);
   storage_.assign(static_cast<size_t>(storage), 0.0);
-  a_values_.assign(row_index.size(), 0.0);
   a_to_storage_ = std::move(a_to_storage);
-  covers_every_entry_ = static_cast<long>(row_index.size()) == needed;  // each entry one place
   work_.assign(static_cast<size_t>(n), 0.0);
   scratch_.assign(
       rows.empty() ? 0 : static_cast<size_t>(*std::max_element(rows.begin(), rows.end())), 0.0);
@@ -244,11 +241,30 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
   return true;
 }
 
+void BlockTreeCholesky::ScaleSymmetric(const double* scale) {
+  double* __restrict storage = storage_.data();
+  for (const Group& group : groups_) {
+    const int m = group.rows;
+    const double* s_k = scale + group.first_row;
+    double* D = storage + blocks_[static_cast<size_t>(group.diagonal_block)].offset;
+    for (int c = 0; c < m; ++c) {
+      for (int r = c; r < m; ++r) D[r + m * c] *= s_k[r] * s_k[c];
+    }
+    for (int q = group.first_neighbor; q < group.end_neighbor; ++q) {
+      const Neighbor& nb = neighbors_[static_cast<size_t>(q)];
+      const Block& w = blocks_[static_cast<size_t>(nb.block)];
+      const double* s_i = scale + nb.first_row;
+      double* W = storage + w.offset;
+      for (int c = 0; c < w.cols; ++c) {
+        for (int r = 0; r < m; ++r) W[r + m * c] *= s_k[r] * s_i[c];
+      }
+    }
+  }
+}
+
 FactorStatus BlockTreeCholesky::Factorize() {
   ++num_factorizations_;
   double* __restrict storage = storage_.data();
-  if (!covers_every_entry_) std::fill(storage_.begin(), storage_.end(), 0.0);
-  for (size_t k = 0; k < a_values_.size(); ++k) storage[a_to_storage_[k]] = a_values_[k];
   FactorStatus status;
   for (const Group& group : groups_) {
     internal::WithRowCount(group.rows, [&](auto fixed_rows) {

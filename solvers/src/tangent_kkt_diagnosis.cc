@@ -86,7 +86,7 @@ std::string TangentKktSolver::ElementOfRow(int row) const {
 // through CHOLMOD's permutation), and, for matrices of moderate size, every element with weight in
 // the eigenvector of the smallest eigenvalue (dense, only on this failure path), which names all
 // the rows of a dependent set, not just the one eliminated last.
-void TangentKktSolver::ThrowSingular(const FactorStatus& status, double t) const {
+void TangentKktSolver::ThrowSingular(const FactorStatus& status, double t) {
   const int n = structure_->use_augmented ? cholmod_.size() : SchurSize();
   if (!status.singular) {
     throw NumericalError(
@@ -106,7 +106,17 @@ void TangentKktSolver::ThrowSingular(const FactorStatus& status, double t) const
   };
   if (n <= kMaxDenseDiagnosis) {
     Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
-    const double* values = augmented ? cholmod_.values() : SchurValues();
+    // The block tree keeps S only in its blocks, which the factorization has overwritten.
+    std::vector<double> pattern_values;
+    const double* values = augmented ? cholmod_.values() : nullptr;
+    if (!augmented && schur_factorization_ == SchurFactorization::kBlockTree) {
+      pattern_values.resize(static_cast<size_t>(SchurNonzeros()));
+      FillSchur(MakeSchurPlacement(false), pattern_values.data(), SchurNonzeros());
+      values = pattern_values.data();
+    } else if (!augmented) {
+      values = schur_factorization_ == SchurFactorization::kSimplicial ? simplicial_.values()
+                                                                       : cholmod_.values();
+    }
     for (int c = 0; c < n; ++c) {
       for (int k = col_ptr[static_cast<size_t>(c)]; k < col_ptr[static_cast<size_t>(c) + 1]; ++k) {
         const int r = row_index[static_cast<size_t>(k)];

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "orthodyn/core/error.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/solvers/tangent_kkt_solver.h"
 #include "small_blocks.h"
@@ -13,90 +14,128 @@
 namespace orthodyn {
 namespace {
 
-// values[col_start[c] + r] += (A_b Y_b)(r, c) for one coupling block: A_b is the joint's m_r × 6
-// column block of the shared body (column-major), Y_b its 6 × m_c row block (column stride
+// values[col_start[c] + row_step r] += (A_b Y_b)(r, c) for one coupling block: A_b is the joint's
+// m_r × 6 column block of the shared body (column-major), Y_b its 6 × m_c row block (column stride
 // y_stride). Only the lower part of a diagonal block is stored.
 template <int MR, int MC>
 void ScatterBlockProduct(const double* a, const double* y, int y_stride, bool diagonal,
-                         const int* col_start, double* values) {
+                         const int* col_start, int row_step, double* values) {
   const Eigen::Map<const Eigen::Matrix<double, MR, kTangentDim>> A(a);
   const Eigen::Map<const Eigen::Matrix<double, kTangentDim, MC>, 0, Eigen::OuterStride<>> Y(
       y, Eigen::OuterStride<>(y_stride));
   const Eigen::Matrix<double, MR, MC> product = A.lazyProduct(Y);
   for (int ci = 0; ci < MC; ++ci) {
     double* out = values + col_start[ci];
-    for (int ri = diagonal ? ci : 0; ri < MR; ++ri) out[ri] += product(ri, ci);
+    for (int ri = diagonal ? ci : 0; ri < MR; ++ri) out[row_step * ri] += product(ri, ci);
   }
 }
 
 // The same for a joint of unusual size (plugins), without a temporary.
 void ScatterBlockProductAnySize(const double* a, const double* y, int y_stride, bool diagonal,
-                                const int* col_start, double* values, int m_r, int m_c) {
+                                const int* col_start, int row_step, double* values, int m_r,
+                                int m_c) {
   for (int ci = 0; ci < m_c; ++ci) {
     const double* y_col = y + static_cast<ptrdiff_t>(y_stride) * ci;
     double* out = values + col_start[ci];
     for (int ri = diagonal ? ci : 0; ri < m_r; ++ri) {
       double sum = 0.0;
       for (int k = 0; k < kTangentDim; ++k) sum += a[ri + m_r * k] * y_col[k];
-      out[ri] += sum;
+      out[row_step * ri] += sum;
     }
   }
 }
 
 }  // namespace
 
+FactorStatus TangentKktSolver::FillSchur() {
+  switch (schur_factorization_) {
+    case SchurFactorization::kBlockTree:
+      return FillSchur(schur_placement_, block_tree_.storage(), block_tree_.storage_size());
+    case SchurFactorization::kSimplicial:
+      return FillSchur(schur_placement_, simplicial_.values(), SchurNonzeros());
+    default:
+      return FillSchur(schur_placement_, cholmod_.values(), SchurNonzeros());
+  }
+}
+
+TangentKktSolver::SchurPlacement TangentKktSolver::MakeSchurPlacement(bool block_storage) const {
+  SchurPlacement p;
+  p.block_storage = block_storage;
+  auto place = [&](int value_index) {
+    return block_storage ? block_tree_.StorageIndex(value_index) : value_index;
+  };
+  for (const KktStructure::Coupling& c : structure_->couplings) {
+    const int m_r = groups_[static_cast<size_t>(c.row_joint)].rows;
+    const int m_c = static_cast<int>(c.col_start.size());
+    // Rows one apart in the pattern's column are one apart in storage too, or a block column
+    // apart (a block stored as its transpose).
+    const int front = c.col_start.front();
+    const int row_step = m_r > 1 ? place(front + 1) - place(front) : 1;
+    p.row_step.push_back(row_step);
+    for (int ci = 0; ci < m_c; ++ci) {
+      // a diagonal block has entries from its diagonal down only
+      const int first_row = c.diagonal() ? ci : 0;
+      const int start = c.col_start[static_cast<size_t>(ci)];
+      const int base = place(start + first_row) - row_step * first_row;
+      for (int ri = first_row; ri < m_r; ++ri)
+        ORTHODYN_DEMAND(place(start + ri) == base + row_step * ri);
+      p.col_start.push_back(base);
+    }
+  }
+  for (int r = 0; r < structure_->num_rows; ++r) {
+    p.diagonal.push_back(place(structure_->col_ptr[static_cast<size_t>(r)]));
+  }
+  return p;
+}
+
 // Fills Ŝ = D S D with D = diag(S)^{-1/2}, the equilibrated S: the rows of S carry the units of
 // their joint rows (metres, or none) and the inverse masses of the bodies, and only Ŝ (unit
 // diagonal) gives a pivot size that means the same in every unit system. A row whose diagonal is
 // not positive has no weight at all (its Jacobian row vanishes) and fails here.
-double* TangentKktSolver::SchurValues() {
-  return WithSchurFactor([](auto& factor) { return factor.values(); });
-}
-const double* TangentKktSolver::SchurValues() const {
-  return WithSchurFactor([](const auto& factor) { return factor.values(); });
-}
-
-FactorStatus TangentKktSolver::FillSchur() {
-  double* values = SchurValues();
-  std::fill_n(values, structure_->row_index.size(), 0.0);
-  for (const KktStructure::Coupling& c : structure_->couplings) {
+FactorStatus TangentKktSolver::FillSchur(const SchurPlacement& placement, double* values,
+                                         int num_values) {
+  std::fill_n(values, num_values, 0.0);
+  const int* col_start = placement.col_start.data();
+  for (size_t i = 0; i < structure_->couplings.size(); ++i) {
+    const KktStructure::Coupling& c = structure_->couplings[i];
     const auto A_r = A_[static_cast<size_t>(c.row_joint)];
     const auto Y_c = Y_[static_cast<size_t>(c.col_joint)];
     const double* a = A_r.data() + A_r.rows() * kTangentDim * c.row_slot;  // m_r × 6
     const double* y = Y_c.data() + kTangentDim * c.col_slot;               // 6 × m_c, stride
     const bool diagonal = c.diagonal();
-    const int* col_start = c.col_start.data();
+    const int row_step = placement.row_step[i];
     const auto m_r = static_cast<int>(A_r.rows());
     const auto m_c = static_cast<int>(Y_c.cols());
     const auto y_stride = static_cast<int>(Y_c.rows());
     // The common joint sizes get fixed-size products (vectorized, unrolled); others the loop.
     if (m_r == 5 && m_c == 5) {
-      ScatterBlockProduct<5, 5>(a, y, y_stride, diagonal, col_start, values);
+      ScatterBlockProduct<5, 5>(a, y, y_stride, diagonal, col_start, row_step, values);
     } else if (m_r == 3 && m_c == 3) {
-      ScatterBlockProduct<3, 3>(a, y, y_stride, diagonal, col_start, values);
+      ScatterBlockProduct<3, 3>(a, y, y_stride, diagonal, col_start, row_step, values);
     } else if (m_r == 5 && m_c == 3) {
-      ScatterBlockProduct<5, 3>(a, y, y_stride, diagonal, col_start, values);
+      ScatterBlockProduct<5, 3>(a, y, y_stride, diagonal, col_start, row_step, values);
     } else if (m_r == 3 && m_c == 5) {
-      ScatterBlockProduct<3, 5>(a, y, y_stride, diagonal, col_start, values);
+      ScatterBlockProduct<3, 5>(a, y, y_stride, diagonal, col_start, row_step, values);
     } else if (m_r == 6 && m_c == 6) {
-      ScatterBlockProduct<6, 6>(a, y, y_stride, diagonal, col_start, values);
+      ScatterBlockProduct<6, 6>(a, y, y_stride, diagonal, col_start, row_step, values);
     } else if (m_r == 1 && m_c == 5) {  // a compliant joint-coordinate row and a revolute
-      ScatterBlockProduct<1, 5>(a, y, y_stride, diagonal, col_start, values);
+      ScatterBlockProduct<1, 5>(a, y, y_stride, diagonal, col_start, row_step, values);
     } else if (m_r == 5 && m_c == 1) {
-      ScatterBlockProduct<5, 1>(a, y, y_stride, diagonal, col_start, values);
+      ScatterBlockProduct<5, 1>(a, y, y_stride, diagonal, col_start, row_step, values);
     } else if (m_r == 1 && m_c == 1) {
-      ScatterBlockProduct<1, 1>(a, y, y_stride, diagonal, col_start, values);
+      ScatterBlockProduct<1, 1>(a, y, y_stride, diagonal, col_start, row_step, values);
     } else {
-      ScatterBlockProductAnySize(a, y, y_stride, diagonal, col_start, values, m_r, m_c);
+      ScatterBlockProductAnySize(a, y, y_stride, diagonal, col_start, row_step, values, m_r, m_c);
     }
+    col_start += m_c;
   }
   FactorStatus status;
   const int n = structure_->num_rows;
-  const std::vector<int>& col_ptr = structure_->col_ptr;
+  const int* diagonal_of = placement.diagonal.data();
   const int n_joint = structure_->num_joint_rows;
   for (int c = n_joint; c < n; ++c) {
     const int i = c - n_joint;
-    double& diagonal = values[col_ptr[static_cast<size_t>(c)]];
+    double& diagonal = values[diagonal_of[c]];
     const double h = compliant_h_;
     if (h == 0.0) {  // D given directly (SetCompliance)
       diagonal += compliance_(i);
@@ -111,9 +150,9 @@ FactorStatus TangentKktSolver::FillSchur() {
     diagonal += compliance_(i);
   }
   double largest = 0.0;
-  for (int c = 0; c < n; ++c) largest = std::max(largest, values[col_ptr[static_cast<size_t>(c)]]);
+  for (int c = 0; c < n; ++c) largest = std::max(largest, values[diagonal_of[c]]);
   for (int c = 0; c < n; ++c) {
-    const double diagonal = values[col_ptr[static_cast<size_t>(c)]];
+    const double diagonal = values[diagonal_of[c]];
     // A diagonal below round-off of the largest is a Jacobian row of round-off size.
     if (!(diagonal > 1e-30 * largest) || !std::isfinite(diagonal)) {
       status.ok = false;
@@ -125,18 +164,20 @@ FactorStatus TangentKktSolver::FillSchur() {
     }
     scale_(c) = 1.0 / std::sqrt(diagonal);
   }
-  const std::vector<int>& row_index = structure_->row_index;
-  for (int c = 0; c < n; ++c) {
-    for (int k = col_ptr[static_cast<size_t>(c)]; k < col_ptr[static_cast<size_t>(c) + 1]; ++k) {
-      values[k] *= scale_(row_index[static_cast<size_t>(k)]) * scale_(c);
+  if (placement.block_storage) {
+    block_tree_.ScaleSymmetric(scale_.data());
+  } else {
+    const std::vector<int>& col_ptr = structure_->col_ptr;
+    const std::vector<int>& row_index = structure_->row_index;
+    for (int c = 0; c < n; ++c) {
+      for (int k = col_ptr[static_cast<size_t>(c)]; k < col_ptr[static_cast<size_t>(c) + 1]; ++k) {
+        values[k] *= scale_(row_index[static_cast<size_t>(k)]) * scale_(c);
+      }
     }
   }
   // The redundant rows' compliance, on the unit diagonal of the equilibrated matrix.
-  if (!treated_.empty()) {
-    for (const RedundantRows::Entry& e : treated_.rows) {
-      values[col_ptr[static_cast<size_t>(e.row)]] += redundant_row_(e.row);
-    }
-  }
+  for (const RedundantRows::Entry& e : treated_.rows)
+    values[diagonal_of[e.row]] += redundant_row_(e.row);
   return status;
 }
 

@@ -226,6 +226,7 @@ TangentKktSolver::TangentKktSolver(const Model& model,
                          ordering);
       }
     }
+    schur_placement_ = MakeSchurPlacement(schur_factorization_ == SchurFactorization::kBlockTree);
     rho_.assign(static_cast<size_t>(nb), Vec6::Zero());
     nu_solution_ = rho_;
     nu_residual_ = rho_;

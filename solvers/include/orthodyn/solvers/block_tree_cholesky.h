@@ -14,8 +14,10 @@ namespace orthodyn {
 /// handful of dense products on a joint's 5 × 5 or 5 × 3 blocks, with the joint's row count known
 /// at compile time for the built-in joints, instead of SimplicialCholesky's entry-by-entry
 /// bookkeeping. Rows keep their numbering: no permutation on the way in or out.
-/// The calls are SimplicialCholesky's (values, Factorize, Solve, PivotsByRow). Allocates nothing
-/// after Analyze(). Not thread-safe: one per Workspace.
+/// S is written straight into the factor's block storage (StorageIndex() maps the pattern's
+/// entries there): a value array in the pattern's order would be one more copy of S per
+/// factorization, and at 10⁵ bodies one more pass over memory. Allocates nothing after Analyze().
+/// Not thread-safe: one per Workspace.
 class ORTHODYN_EXPORT BlockTreeCholesky {
  public:
   /// Analyses the n × n lower-triangular pattern (CSC, rows sorted) with row r in group
@@ -23,9 +25,16 @@ class ORTHODYN_EXPORT BlockTreeCholesky {
   /// elimination order without fill (a closed loop) or a group's rows are not contiguous.
   bool Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index,
                const std::vector<int>& row_group);
-  /// The value array of the analysed pattern, in the order of row_index.
-  double* values() { return a_values_.data(); }
-  const double* values() const { return a_values_.data(); }
+  /// The blocks, column-major, each block's upper part zero where it is a diagonal block; entry
+  /// k of the analysed pattern (in the order of row_index) lives at StorageIndex(k). The caller
+  /// zeroes and fills them before each Factorize(), which overwrites them with the factor.
+  double* storage() { return storage_.data(); }
+  int storage_size() const { return static_cast<int>(storage_.size()); }
+  int StorageIndex(int value_index) const {
+    return a_to_storage_[static_cast<size_t>(value_index)];
+  }
+  /// storage (r, c) *= scale[r] scale[c] over every stored entry: the symmetric equilibration.
+  void ScaleSymmetric(const double* scale);
   FactorStatus Factorize();
   /// x = A⁻¹ b with the current factor; b and x have n entries and may alias.
   [[nodiscard]] FactorStatus Solve(const double* b, double* x);
@@ -60,11 +69,9 @@ class ORTHODYN_EXPORT BlockTreeCholesky {
   std::vector<Update> updates_;
   std::vector<Block> blocks_;
   std::vector<double> storage_;  // every block, column-major
-  std::vector<double> a_values_;
   std::vector<int> a_to_storage_;
-  bool covers_every_entry_ = false;  // else the blocks are zeroed before the values go in
-  std::vector<double> work_;         // n
-  std::vector<double> scratch_;      // the largest group's rows
+  std::vector<double> work_;     // n
+  std::vector<double> scratch_;  // the largest group's rows
   int num_analyses_ = 0;
   int num_factorizations_ = 0;
 };

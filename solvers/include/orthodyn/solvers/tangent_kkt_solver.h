@@ -178,6 +178,15 @@ class ORTHODYN_EXPORT TangentKktSolver {
   };
   std::vector<GroupLayout> groups_;
   std::vector<int> slot_body_;
+  // Where FillSchur writes S: into the block tree's storage, or into the value array of
+  // the pattern (SimplicialCholesky, CHOLMOD). Per coupling of the structure, for each of its
+  // columns the index of the entry in row 0 (coupling after coupling), and the step between
+  // rows; per row, the index of its diagonal.
+  struct SchurPlacement {
+    bool block_storage = false;
+    std::vector<int> col_start, row_step, diagonal;
+  };
+  SchurPlacement schur_placement_;       // Schur path
   std::vector<Mat3> R_;                  // R̄ per body
   std::vector<Mat3> Q_;                  // R̄⁻ᵀ per body
   std::vector<Mat6> M6_;                 // per body: Tᵀ M T at R̄
@@ -255,7 +264,7 @@ class ORTHODYN_EXPORT TangentKktSolver {
   void CheckSolve(const FactorStatus& status) const;
   // tangent_kkt_diagnosis.cc: singularity and failures, named by element
   void CheckPivots(FactorStatus* status);
-  [[noreturn]] void ThrowSingular(const FactorStatus& status, double t) const;
+  [[noreturn]] void ThrowSingular(const FactorStatus& status, double t);
   std::string ElementOfRow(int row) const;
   // tangent_kkt_schur.cc
   /// f(factor) for the factorization that serves S (CHOLMOD also on the augmented path): the three
@@ -282,9 +291,11 @@ class ORTHODYN_EXPORT TangentKktSolver {
   int SchurSize() const {
     return WithSchurFactor([](const auto& factor) { return factor.size(); });
   }
-  double* SchurValues();
-  const double* SchurValues() const;
+  SchurPlacement MakeSchurPlacement(bool block_storage) const;
+  int SchurNonzeros() const { return static_cast<int>(structure_->row_index.size()); }
+  /// Ŝ into the factor in use.
   FactorStatus FillSchur();
+  FactorStatus FillSchur(const SchurPlacement& placement, double* values, int num_values);
   /// False when the first refinement step finds the solve ill-conditioned along its solution
   /// (a correction above kPassageCorrection of it) and a passage solver exists to take it.
   bool SolveSchur(Eigen::VectorXd* mu);
