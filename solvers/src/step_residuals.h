@@ -22,17 +22,37 @@ inline double MaxAbs(const Eigen::Ref<const Eigen::VectorXd>& v) {
 inline double ResidualInFloors(const Eigen::Ref<const Eigen::VectorXd>& phi_orth, double orth_floor,
                                const Eigen::Ref<const Eigen::VectorXd>& phi_joint,
                                const Eigen::Ref<const Eigen::VectorXd>& phi_floor, int* worst_row) {
-  Eigen::Index row_orth = 0, row_joint = 0;
-  const double orth = phi_orth.size() ? phi_orth.cwiseAbs().maxCoeff(&row_orth) / orth_floor : 0.0;
-  const double joint =
-      phi_joint.size() ? phi_joint.cwiseAbs().cwiseQuotient(phi_floor).maxCoeff(&row_joint) : 0.0;
-  // NaN compares false: a non-finite residual is reported as the worst
-  if (joint > orth || std::isnan(joint)) {
-    *worst_row = static_cast<int>(phi_orth.size() + row_joint);
-    return std::isnan(orth) ? orth : joint;
+  // The worst ratio |Φ_i| / f_i is found by cross-multiplication, with one division at the end:
+  // a division per row every Newton iteration was a measurable part of a small robot's step.
+  double worst_phi = 0.0, worst_floor = orth_floor;
+  Eigen::Index worst = 0;
+  const Eigen::Index n_orth = phi_orth.size();
+  for (Eigen::Index i = 0; i < n_orth; ++i) {
+    const double a = std::abs(phi_orth(i));
+    if (std::isnan(a)) {
+      *worst_row = static_cast<int>(i);
+      return a;
+    }
+    if (a > worst_phi) {
+      worst_phi = a;
+      worst = i;
+    }
   }
-  *worst_row = static_cast<int>(row_orth);
-  return orth;
+  for (Eigen::Index i = 0; i < phi_joint.size(); ++i) {
+    const double a = std::abs(phi_joint(i));
+    const double f = phi_floor(i);
+    if (std::isnan(a)) {
+      *worst_row = static_cast<int>(n_orth + i);
+      return a;
+    }
+    if (a * worst_floor > worst_phi * f) {
+      worst_phi = a;
+      worst_floor = f;
+      worst = n_orth + i;
+    }
+  }
+  *worst_row = static_cast<int>(worst);
+  return worst_phi / worst_floor;
 }
 
 /// max |RᵀṘ + ṘᵀR| over the bodies: the velocity residual of the orthonormality rows.
