@@ -44,6 +44,7 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
       options_(options),
       ws_(model, WithCompliantRows(model, workspace_options)) {
   stats_.symbolic_analyses = ws_.num_symbolic_analyses();
+  ws_.scratch().kkt.KeepAbsJacobianTimesAbsX();  // the round-off floors, at every factorization
   const KktStructure& structure = ws_.scratch().kkt.structure();
   const auto& elements = model.force_elements();
   for (size_t i = 0; i < elements.size(); ++i) {
@@ -163,7 +164,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   const double t = state->t;
   // Round-off floors of the joint rows (RattleOptions): ε (|G_i| |x| + max(1, max |x|)) with G
   // and x at x_n; the floor is a scale, and x_{n+1} changes it only in its last digits.
-  ws.kkt.MultiplyAbsJointJacobian(state->x, ws.phi_floor);
+  ws.phi_floor = ws.kkt.abs_jacobian_x();  // |G| |x| with the factor at state->x
   const double coordinate_scale = std::max(1.0, MaxAbs(state->x));
   ws.phi_floor = kEpsilon * (ws.phi_floor.array() + coordinate_scale).matrix();
   if (n_c > 0) floor_base_c_ = ws.phi_floor.tail(n_c);

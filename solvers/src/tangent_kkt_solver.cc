@@ -332,6 +332,7 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
     const Joint& joint = model.row_group(j);
     const Eigen::Map<Eigen::MatrixXd> G = G_[static_cast<size_t>(j)];
     joint.CalcJacobian(inputs.input(j), G);
+    if (keep_abs_jacobian_x_) MultiplyAbsJointJacobianOfGroup(j, x);
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       auto A = A_[static_cast<size_t>(j)].middleCols<kTangentDim>(kTangentDim * k);
@@ -522,6 +523,21 @@ void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::Vect
     (*Lambda)[static_cast<size_t>(b)] =
         Q_[static_cast<size_t>(b)].transpose() * residual[static_cast<size_t>(b)].leftCols<3>();
   }
+}
+
+// Out of line: inlined into Factorize's joint loop it slowed forward dynamics, which never
+// asks for it, by 4–13 % (measured on the robots).
+__attribute__((noinline)) void TangentKktSolver::MultiplyAbsJointJacobianOfGroup(
+    int j, const Eigen::VectorXd& x) {
+  const GroupLayout& group = groups_[static_cast<size_t>(j)];
+  MultiplyJointBlocks(groups_, slot_body_, j, j + 1, G_, x,
+                      abs_jacobian_x_.segment(group.offset, group.rows),
+                      [](double g, double v) { return std::abs(g) * std::abs(v); });
+}
+
+void TangentKktSolver::KeepAbsJacobianTimesAbsX() {
+  keep_abs_jacobian_x_ = true;
+  abs_jacobian_x_.setZero(structure_->num_rows);
 }
 
 void TangentKktSolver::MultiplyAbsJointJacobian(const Eigen::VectorXd& v,

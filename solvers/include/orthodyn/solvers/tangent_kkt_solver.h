@@ -121,6 +121,12 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// out = |G_joint| |v| entrywise at the factored configuration: with v = x, the size of the
   /// terms that make up each joint row of Φ, which bounds its round-off.
   void MultiplyAbsJointJacobian(const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> out) const;
+  /// From now on every Factorize(x, …) also forms |G| |x| (abs_jacobian_x()), joint by joint
+  /// while G is in cache: RATTLE needs it at every configuration it factors, and a separate pass
+  /// (MultiplyAbsJointJacobian) reads all of G again, from memory in a large scene.
+  void KeepAbsJacobianTimesAbsX();
+  /// |G| |x| at the factored configuration, for every row group; after KeepAbsJacobianTimesAbsX.
+  const Eigen::VectorXd& abs_jacobian_x() const { return abs_jacobian_x_; }
 
   /// G of joint j (rows × 12 per joint body) at the factored configuration.
   Eigen::Map<const Eigen::MatrixXd> joint_jacobian(int j) const {
@@ -186,7 +192,9 @@ class ORTHODYN_EXPORT TangentKktSolver {
     bool block_storage = false;
     std::vector<int> col_start, row_step, diagonal;
   };
-  SchurPlacement schur_placement_;       // Schur path
+  SchurPlacement schur_placement_;  // Schur path
+  bool keep_abs_jacobian_x_ = false;
+  Eigen::VectorXd abs_jacobian_x_;       // |G| |x| per row, when kept
   std::vector<Mat3> R_;                  // R̄ per body
   std::vector<Mat3> Q_;                  // R̄⁻ᵀ per body
   std::vector<Mat6> M6_;                 // per body: Tᵀ M T at R̄
@@ -260,6 +268,7 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// Factors the primary solver's configuration (its Jacobians, splits and tangent inertias).
   void FactorizeAsPassage(const TangentKktSolver& primary);
   FactorStatus FillAndFactor();
+  void MultiplyAbsJointJacobianOfGroup(int j, const Eigen::VectorXd& x);
   // tangent_kkt_solver.cc
   void CheckSolve(const FactorStatus& status) const;
   // tangent_kkt_diagnosis.cc: singularity and failures, named by element
