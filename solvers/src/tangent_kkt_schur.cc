@@ -227,7 +227,7 @@ void TangentKktSolver::SchurResidual(const Eigen::VectorXd& mu) {
   const Model& model = *model_;
   for (int b = 0; b < model.num_bodies(); ++b) {
     const auto ib = static_cast<size_t>(b);
-    nu_residual_[ib] = rho_[ib] - M6_[ib] * nu_[ib];
+    nu_residual_[ib] = rho_[ib] - TangentInertia(b) * nu_[ib];
   }
   sigma_residual_ = sigma_;
   for (int j = 0; j < structure_->num_groups; ++j) {

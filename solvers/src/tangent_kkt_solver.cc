@@ -147,9 +147,11 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   const int nb = model.num_bodies();
   R_.assign(static_cast<size_t>(nb), Mat3::Identity());
   Q_.assign(static_cast<size_t>(nb), Mat3::Identity());
-  M6_.assign(static_cast<size_t>(nb), Mat6::Identity());
-  for (int b = 0; b < nb; ++b) {
-    M6_[static_cast<size_t>(b)] = model.body(BodyIndex(b)).tangent_inertia();
+  // Only the augmented path keeps M₆ itself: the Schur path needs M₆⁻¹, and M₆ again only to
+  // refine (TangentInertia), which at 10⁵ bodies saves a 288-byte store per body per factorization.
+  if (structure_->use_augmented) {
+    M6_.reserve(static_cast<size_t>(nb));
+    for (int b = 0; b < nb; ++b) M6_.push_back(model.body(BodyIndex(b)).tangent_inertia());
   }
   M6_inverse_.assign(static_cast<size_t>(nb), Mat6::Identity());
   normal_.assign(static_cast<size_t>(nb), Mat34::Zero());
@@ -315,9 +317,10 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
     }
     R_[ib] = R;
     Q_[ib] = Q;
-    M6_[ib] = TangentInertiaAt(body, Q, R);
+    const Mat6 M6 = TangentInertiaAt(body, Q, R);
+    if (structure_->use_augmented) M6_[ib] = M6;
     if (body.has_definite_tangent_inertia() &&
-        !internal::InvertTangentInertia(M6_[ib], &M6_inverse_[ib])) {
+        !internal::InvertTangentInertia(M6, &M6_inverse_[ib])) {
       throw NumericalError(
           fmt::format("t = {:.6g}: body '{}': the 6×6 tangent inertia is not positive definite "
                       "at this configuration; R is far from a rotation",
@@ -383,10 +386,15 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
   if (!status.ok) ThrowSingular(status, t);
 }
 
+Mat6 TangentKktSolver::TangentInertia(int b) const {
+  const auto ib = static_cast<size_t>(b);
+  return TangentInertiaAt(model_->body(BodyIndex(b)), Q_[ib], R_[ib]);
+}
+
 void TangentKktSolver::FactorizeAsPassage(const TangentKktSolver& primary) {
   R_ = primary.R_;
   Q_ = primary.Q_;
-  M6_ = primary.M6_;
+  for (int b = 0; b < model_->num_bodies(); ++b) M6_[static_cast<size_t>(b)] = TangentInertia(b);
   G_ = primary.G_;
   A_ = primary.A_;
   t_ = primary.t_;

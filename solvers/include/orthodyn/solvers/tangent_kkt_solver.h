@@ -197,7 +197,7 @@ class ORTHODYN_EXPORT TangentKktSolver {
   Eigen::VectorXd abs_jacobian_x_;       // |G| |x| per row, when kept
   std::vector<Mat3> R_;                  // R̄ per body
   std::vector<Mat3> Q_;                  // R̄⁻ᵀ per body
-  std::vector<Mat6> M6_;                 // per body: Tᵀ M T at R̄
+  std::vector<Mat6> M6_;                 // per body: Tᵀ M T at R̄, augmented path only
   std::vector<Mat6> M6_inverse_;         // per body, Schur path only
   JointBlocks G_;                        // per joint: m × 12 nb
   JointBlocks A_;                        // per joint: m × 6 nb, G T
@@ -268,6 +268,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// Factors the primary solver's configuration (its Jacobians, splits and tangent inertias).
   void FactorizeAsPassage(const TangentKktSolver& primary);
   FactorStatus FillAndFactor();
+  /// Body b's M₆ at the factored configuration (Tᵀ M T at R̄).
+  Mat6 TangentInertia(int b) const;
   void MultiplyAbsJointJacobianOfGroup(int j, const Eigen::VectorXd& x);
   // tangent_kkt_solver.cc
   void CheckSolve(const FactorStatus& status) const;
