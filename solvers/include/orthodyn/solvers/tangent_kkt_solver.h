@@ -279,7 +279,7 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::string ElementOfRow(int row) const;
   // tangent_kkt_schur.cc
   /// f(factor) for the factorization that serves S (CHOLMOD also on the augmented path): the three
-  /// share their calls (values, Factorize, Solve, PivotsByRow, size).
+  /// share their calls (Factorize, Solve, PivotsByRow, size); S goes in through FillSchur.
   template <typename F>
   decltype(auto) WithSchurFactor(F&& f) {
     return WithSchurFactorOf(*this, f);
