@@ -164,9 +164,9 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   const double t = state->t;
   // Round-off floors of the joint rows (RattleOptions): ε (|G_i| |x| + max(1, max |x|)) with G
   // and x at x_n; the floor is a scale, and x_{n+1} changes it only in its last digits.
-  ws.phi_floor = ws.kkt.abs_jacobian_x();  // |G| |x| with the factor at state->x
+  // |G| |x| comes with the factor, which is at state->x.
   const double coordinate_scale = std::max(1.0, MaxAbs(state->x));
-  ws.phi_floor = kEpsilon * (ws.phi_floor.array() + coordinate_scale).matrix();
+  ws.phi_floor = kEpsilon * (ws.kkt.abs_jacobian_x().array() + coordinate_scale).matrix();
   if (n_c > 0) floor_base_c_ = ws.phi_floor.tail(n_c);
 
   // First half kick and drift. Start from u = ẋ + h/2 ẍ, the solution of the KKT system at x_n

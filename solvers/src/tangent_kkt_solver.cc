@@ -135,6 +135,9 @@ void MultiplyJointBlocks(const std::vector<Layout>& groups, const std::vector<in
   }
 }
 
+// The terms of |G| |x|, the size of what makes up each row of Φ (its round-off bound).
+constexpr auto kAbsTerm = [](double g, double x) { return std::abs(g) * std::abs(x); };
+
 }  // namespace
 
 TangentKktSolver::TangentKktSolver(const Model& model,
@@ -539,8 +542,7 @@ __attribute__((noinline)) void TangentKktSolver::MultiplyAbsJointJacobianOfGroup
     int j, const Eigen::VectorXd& x) {
   const GroupLayout& group = groups_[static_cast<size_t>(j)];
   MultiplyJointBlocks(groups_, slot_body_, j, j + 1, G_, x,
-                      abs_jacobian_x_.segment(group.offset, group.rows),
-                      [](double g, double v) { return std::abs(g) * std::abs(v); });
+                      abs_jacobian_x_.segment(group.offset, group.rows), kAbsTerm);
 }
 
 void TangentKktSolver::KeepAbsJacobianTimesAbsX() {
@@ -550,8 +552,7 @@ void TangentKktSolver::KeepAbsJacobianTimesAbsX() {
 
 void TangentKktSolver::MultiplyAbsJointJacobian(const Eigen::VectorXd& v,
                                                 Eigen::Ref<Eigen::VectorXd> out) const {
-  MultiplyJointBlocks(groups_, slot_body_, 0, structure_->num_groups, G_, v, out,
-                      [](double g, double x) { return std::abs(g) * std::abs(x); });
+  MultiplyJointBlocks(groups_, slot_body_, 0, structure_->num_groups, G_, v, out, kAbsTerm);
 }
 
 void TangentKktSolver::MultiplyJointJacobian(const Eigen::VectorXd& v,
