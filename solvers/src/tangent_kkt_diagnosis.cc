@@ -106,16 +106,14 @@ void TangentKktSolver::ThrowSingular(const FactorStatus& status, double t) {
   };
   if (n <= kMaxDenseDiagnosis) {
     Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
-    // The block tree keeps S only in its blocks, which the factorization has overwritten.
-    std::vector<double> pattern_values;
-    const double* values = augmented ? cholmod_.values() : nullptr;
-    if (!augmented && schur_factorization_ == SchurFactorization::kBlockTree) {
-      pattern_values.resize(static_cast<size_t>(SchurNonzeros()));
-      FillSchur(MakeSchurPlacement(false), pattern_values.data(), SchurNonzeros());
-      values = pattern_values.data();
-    } else if (!augmented) {
-      values = schur_factorization_ == SchurFactorization::kSimplicial ? simplicial_.values()
-                                                                       : cholmod_.values();
+    // Ŝ formed again in the pattern's order: the block tree keeps it only in its blocks, which
+    // the factorization has overwritten.
+    std::vector<double> schur_values;
+    const double* values = cholmod_.values();
+    if (!augmented) {
+      schur_values.resize(static_cast<size_t>(SchurNonzeros()));
+      FillSchur(MakeSchurPlacement(false), schur_values.data(), SchurNonzeros());
+      values = schur_values.data();
     }
     for (int c = 0; c < n; ++c) {
       for (int k = col_ptr[static_cast<size_t>(c)]; k < col_ptr[static_cast<size_t>(c) + 1]; ++k) {
