@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <queue>
+#include <set>
 #include <unordered_map>
 #include <utility>
 
@@ -118,11 +120,13 @@ void MultiplyTransposedInPlace(const double* X, int m, double* y, double* scratc
 
 bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
                                 const std::vector<int>& row_index,
-                                const std::vector<int>& row_group) {
+                                const std::vector<int>& row_group,
+                                const std::vector<int>& group_class) {
   ORTHODYN_DEMAND(static_cast<int>(col_ptr.size()) == n + 1);
   ORTHODYN_DEMAND(static_cast<int>(row_group.size()) == n);
   int num_groups = 0;
   for (const int g : row_group) num_groups = std::max(num_groups, g + 1);
+  ORTHODYN_DEMAND(group_class.empty() || static_cast<int>(group_class.size()) >= num_groups);
   const auto G = static_cast<size_t>(num_groups);
   std::vector<int> first(G, -1), rows(G, 0);
   for (int r = 0; r < n; ++r) {
@@ -132,12 +136,68 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
     ++rows[g];
   }
 
-  std::vector<std::vector<int>> adjacent(G);
-  std::unordered_map<std::int64_t, int> edge_block;
+  std::vector<std::set<int>> group_adjacent(G);
   for (int c = 0; c < n; ++c) {
     for (int k = col_ptr[static_cast<size_t>(c)]; k < col_ptr[static_cast<size_t>(c) + 1]; ++k) {
       const int a = row_group[static_cast<size_t>(row_index[static_cast<size_t>(k)])];
       const int b = row_group[static_cast<size_t>(c)];
+      if (a == b) continue;
+      group_adjacent[static_cast<size_t>(a)].insert(b);
+      group_adjacent[static_cast<size_t>(b)].insert(a);
+    }
+  }
+
+  // Nodes: the groups of one class that have the same closed neighbourhood (each is the other's
+  // neighbour, and they have the same others), so that eliminating them together makes no fill
+  // that eliminating them one after the other would not; groups without rows have none.
+  std::map<std::pair<int, std::vector<int>>, int> node_of_key;
+  std::vector<int> node_of(G, -1);
+  std::vector<std::vector<int>> members;
+  for (size_t g = 0; g < G; ++g) {
+    if (rows[g] == 0) continue;
+    std::vector<int> closed(group_adjacent[g].begin(), group_adjacent[g].end());
+    closed.insert(std::lower_bound(closed.begin(), closed.end(), static_cast<int>(g)),
+                  static_cast<int>(g));
+    const int group_class_g = group_class.empty() ? -1 - static_cast<int>(g) : group_class[g];
+    const auto [it, added] = node_of_key.emplace(std::make_pair(group_class_g, std::move(closed)),
+                                                 static_cast<int>(members.size()));
+    if (added) members.emplace_back();
+    node_of[g] = it->second;
+    members[static_cast<size_t>(it->second)].push_back(static_cast<int>(g));
+  }
+  // Each node's rows are its groups' in their order, nodes in the order of their first rows; so
+  // without merged groups every row keeps its number, and a diagonal entry below the diagonal in
+  // the pattern stays below it in the node's block.
+  const auto num_nodes = members.size();
+  for (std::vector<int>& m : members) {
+    std::sort(m.begin(), m.end(), [&](int a, int b) {
+      return first[static_cast<size_t>(a)] < first[static_cast<size_t>(b)];
+    });
+  }
+  std::vector<int> by_first(num_nodes);
+  for (size_t v = 0; v < num_nodes; ++v) by_first[v] = static_cast<int>(v);
+  std::sort(by_first.begin(), by_first.end(), [&](int a, int b) {
+    return first[static_cast<size_t>(members[static_cast<size_t>(a)].front())] <
+           first[static_cast<size_t>(members[static_cast<size_t>(b)].front())];
+  });
+  std::vector<int> node_first(num_nodes), node_rows(num_nodes, 0),
+      position_of_row(static_cast<size_t>(n), -1);
+  int next_row = 0;
+  for (const int v : by_first) {
+    node_first[static_cast<size_t>(v)] = next_row;
+    for (const int g : members[static_cast<size_t>(v)]) {
+      for (int r = 0; r < rows[static_cast<size_t>(g)]; ++r) {
+        position_of_row[static_cast<size_t>(first[static_cast<size_t>(g)] + r)] = next_row++;
+      }
+      node_rows[static_cast<size_t>(v)] += rows[static_cast<size_t>(g)];
+    }
+  }
+
+  std::vector<std::vector<int>> adjacent(num_nodes);
+  std::unordered_map<std::int64_t, int> edge_block;
+  for (size_t g = 0; g < G; ++g) {
+    for (const int u : group_adjacent[g]) {
+      const int a = node_of[g], b = node_of[static_cast<size_t>(u)];
       if (a != b && edge_block.emplace(PairKey(a, b), -1).second) {
         adjacent[static_cast<size_t>(a)].push_back(b);
         adjacent[static_cast<size_t>(b)].push_back(a);
@@ -145,22 +205,24 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
     }
   }
   const std::vector<int> order = MaximumCardinalityOrder(adjacent);
-  std::vector<int> position(G);
-  for (size_t p = 0; p < G; ++p) position[static_cast<size_t>(order[p])] = static_cast<int>(p);
+  std::vector<int> position(num_nodes);
+  for (size_t p = 0; p < num_nodes; ++p) {
+    position[static_cast<size_t>(order[p])] = static_cast<int>(p);
+  }
 
-  // Each group's later neighbours in elimination order, and the blocks laid out in that order:
-  // a group's diagonal block, then its blocks with those neighbours ((its rows) × (theirs)).
-  std::vector<std::vector<int>> later(G);
-  for (size_t g = 0; g < G; ++g) {
-    for (const int u : adjacent[g]) {
-      if (position[static_cast<size_t>(u)] > position[g]) later[g].push_back(u);
+  // Each node's later neighbours in elimination order, and the blocks laid out in that order:
+  // a node's diagonal block, then its blocks with those neighbours ((its rows) × (theirs)).
+  std::vector<std::vector<int>> later(num_nodes);
+  for (size_t v = 0; v < num_nodes; ++v) {
+    for (const int u : adjacent[v]) {
+      if (position[static_cast<size_t>(u)] > position[v]) later[v].push_back(u);
     }
-    std::sort(later[g].begin(), later[g].end(), [&](int a, int b) {
+    std::sort(later[v].begin(), later[v].end(), [&](int a, int b) {
       return position[static_cast<size_t>(a)] < position[static_cast<size_t>(b)];
     });
   }
   std::vector<Block> blocks;
-  std::vector<int> diagonal_block(G);
+  std::vector<int> diagonal_block(num_nodes);
   int storage = 0;
   auto add_block = [&](int r, int c) {
     blocks.push_back({storage, r, c});
@@ -169,9 +231,9 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
   };
   for (const int k : order) {
     const auto uk = static_cast<size_t>(k);
-    diagonal_block[uk] = add_block(rows[uk], rows[uk]);
+    diagonal_block[uk] = add_block(node_rows[uk], node_rows[uk]);
     for (const int i : later[uk]) {
-      edge_block[PairKey(k, i)] = add_block(rows[uk], rows[static_cast<size_t>(i)]);
+      edge_block[PairKey(k, i)] = add_block(node_rows[uk], node_rows[static_cast<size_t>(i)]);
     }
   }
   auto find_block = [&](int a, int b) {
@@ -183,15 +245,14 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
   std::vector<Neighbor> neighbors;
   std::vector<Update> updates;
   for (const int k : order) {
-    if (rows[static_cast<size_t>(k)] == 0) continue;  // a group without rows (a free joint's)
     const std::vector<int>& after = later[static_cast<size_t>(k)];
     Group group;
-    group.first_row = first[static_cast<size_t>(k)];
-    group.rows = rows[static_cast<size_t>(k)];
+    group.first_row = node_first[static_cast<size_t>(k)];
+    group.rows = node_rows[static_cast<size_t>(k)];
     group.diagonal_block = diagonal_block[static_cast<size_t>(k)];
     group.first_neighbor = static_cast<int>(neighbors.size());
     for (const int i : after)
-      neighbors.push_back({first[static_cast<size_t>(i)], find_block(k, i)});
+      neighbors.push_back({node_first[static_cast<size_t>(i)], find_block(k, i)});
     group.end_neighbor = static_cast<int>(neighbors.size());
     group.first_update = static_cast<int>(updates.size());
     for (size_t x = 0; x < after.size(); ++x) {
@@ -210,18 +271,21 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
   for (int c = 0; c < n; ++c) {
     for (int k = col_ptr[static_cast<size_t>(c)]; k < col_ptr[static_cast<size_t>(c) + 1]; ++k) {
       const int r = row_index[static_cast<size_t>(k)];
-      const auto gr = static_cast<size_t>(row_group[static_cast<size_t>(r)]);
-      const auto gc = static_cast<size_t>(row_group[static_cast<size_t>(c)]);
-      const int lr = r - first[gr], lc = c - first[gc];
+      const auto vr =
+          static_cast<size_t>(node_of[static_cast<size_t>(row_group[static_cast<size_t>(r)])]);
+      const auto vc =
+          static_cast<size_t>(node_of[static_cast<size_t>(row_group[static_cast<size_t>(c)])]);
+      const int lr = position_of_row[static_cast<size_t>(r)] - node_first[vr];
+      const int lc = position_of_row[static_cast<size_t>(c)] - node_first[vc];
       int place;
-      if (gr == gc) {
-        const Block& d = blocks[static_cast<size_t>(diagonal_block[gr])];
+      if (vr == vc) {
+        const Block& d = blocks[static_cast<size_t>(diagonal_block[vr])];
         place = d.offset + lr + d.rows * lc;
       } else {
         const Block& e =
-            blocks[static_cast<size_t>(find_block(static_cast<int>(gr), static_cast<int>(gc)))];
+            blocks[static_cast<size_t>(find_block(static_cast<int>(vr), static_cast<int>(vc)))];
         place =
-            position[gr] < position[gc] ? e.offset + lr + e.rows * lc : e.offset + lc + e.rows * lr;
+            position[vr] < position[vc] ? e.offset + lr + e.rows * lc : e.offset + lc + e.rows * lr;
       }
       a_to_storage[static_cast<size_t>(k)] = place;
     }
@@ -234,14 +298,33 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
   blocks_ = std::move(blocks);
   storage_.assign(static_cast<size_t>(storage), 0.0);
   a_to_storage_ = std::move(a_to_storage);
+  bool renumbered = false;
+  for (int r = 0; r < n; ++r)
+    renumbered = renumbered || position_of_row[static_cast<size_t>(r)] != r;
+  position_of_row_.clear();
+  row_at_position_.clear();
+  if (renumbered) {
+    position_of_row_ = position_of_row;
+    row_at_position_.assign(static_cast<size_t>(n), 0);
+    for (int r = 0; r < n; ++r)
+      row_at_position_[static_cast<size_t>(position_of_row[static_cast<size_t>(r)])] = r;
+  }
   work_.assign(static_cast<size_t>(n), 0.0);
-  scratch_.assign(
-      rows.empty() ? 0 : static_cast<size_t>(*std::max_element(rows.begin(), rows.end())), 0.0);
+  scratch_.assign(node_rows.empty()
+                      ? 0
+                      : static_cast<size_t>(*std::max_element(node_rows.begin(), node_rows.end())),
+                  0.0);
   ++num_analyses_;
   return true;
 }
 
-void BlockTreeCholesky::ScaleSymmetric(const double* scale) {
+void BlockTreeCholesky::ScaleSymmetric(const double* scale_by_row) {
+  const double* scale = scale_by_row;
+  if (!position_of_row_.empty()) {
+    for (int r = 0; r < n_; ++r)
+      work_[static_cast<size_t>(position_of_row_[static_cast<size_t>(r)])] = scale_by_row[r];
+    scale = work_.data();
+  }
   double* __restrict storage = storage_.data();
   for (const Group& group : groups_) {
     const int m = group.rows;
@@ -277,7 +360,7 @@ FactorStatus BlockTreeCholesky::Factorize() {
                                      &failed_pivot)) {
         status.ok = false;
         status.singular = std::isfinite(failed_pivot);
-        status.failed_row = group.first_row + failed_column;
+        status.failed_row = RowAt(group.first_row + failed_column);
         status.message = std::isfinite(failed_pivot)
                              ? "matrix not positive definite"
                              : fmt::format("pivot {} is not finite", failed_pivot);
@@ -320,7 +403,11 @@ FactorStatus BlockTreeCholesky::Solve(const double* b, double* x) {
   double* __restrict y = work_.data();
   double* __restrict scratch = scratch_.data();
   const double* __restrict storage = storage_.data();
-  std::copy(b, b + n_, y);
+  if (position_of_row_.empty()) {
+    std::copy(b, b + n_, y);
+  } else {
+    for (int r = 0; r < n_; ++r) y[position_of_row_[static_cast<size_t>(r)]] = b[r];
+  }
   for (const Group& group : groups_) {  // L z = b
     internal::WithRowCount(group.rows, [&](auto fixed_rows) {
       constexpr int M = decltype(fixed_rows)::value;
@@ -365,7 +452,11 @@ FactorStatus BlockTreeCholesky::Solve(const double* b, double* x) {
           storage + blocks_[static_cast<size_t>(group->diagonal_block)].offset, m, y_k, scratch);
     });
   }
-  std::copy(y, y + n_, x);
+  if (position_of_row_.empty()) {
+    std::copy(y, y + n_, x);
+  } else {
+    for (int r = 0; r < n_; ++r) x[r] = y[position_of_row_[static_cast<size_t>(r)]];
+  }
   return FactorStatus{};
 }
 
@@ -375,7 +466,7 @@ void BlockTreeCholesky::PivotsByRow(double* d) const {
         storage_.data() + blocks_[static_cast<size_t>(group.diagonal_block)].offset;
     for (int c = 0; c < group.rows; ++c) {
       const double inverse_l_cc = L_inverse[c + group.rows * c];
-      d[group.first_row + c] = 1.0 / (inverse_l_cc * inverse_l_cc);
+      d[RowAt(group.first_row + c)] = 1.0 / (inverse_l_cc * inverse_l_cc);
     }
   }
 }

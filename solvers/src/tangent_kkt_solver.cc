@@ -8,6 +8,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -117,21 +118,36 @@ void MultiplyJointBlocks(const std::vector<Layout>& groups, const std::vector<in
     double* out_j = out.data() + (group.offset - first_row);
     const double* G_j = G[static_cast<size_t>(j)].data();
     std::fill_n(out_j, group.rows, 0.0);
-    internal::ForEachBodySlot(group.rows, slot_body.data() + group.first_slot, group.num_slots,
-                              [&](auto fixed_rows, int k, int b) {
-                                constexpr int kRows = decltype(fixed_rows)::value;
-                                const int m = kRows == Eigen::Dynamic ? group.rows : kRows;
-                                const double* block =
-                                    G_j + static_cast<std::ptrdiff_t>(m) * kBodyCoords * k;
-                                const double* v_b = v.data() + kBodyCoords * b;
-                                internal::Sums<kRows> sum(out_j);
-                                for (int r = 0; r < m; ++r) sum[r] = out_j[r];
-                                for (int c = 0; c < kBodyCoords; ++c) {
-                                  const double* column = block + static_cast<std::ptrdiff_t>(m) * c;
-                                  for (int r = 0; r < m; ++r) sum[r] += term(column[r], v_b[c]);
-                                }
-                                for (int r = 0; r < m; ++r) out_j[r] = sum[r];
-                              });
+    internal::ForEachBodySlot(
+        group.rows, slot_body.data() + group.first_slot, group.num_slots,
+        [&](auto fixed_rows, int k, int b) {
+          constexpr int kRows = decltype(fixed_rows)::value;
+          const int m = kRows == Eigen::Dynamic ? group.rows : kRows;
+          const double* block = G_j + static_cast<std::ptrdiff_t>(m) * kBodyCoords * k;
+          const double* v_b = v.data() + kBodyCoords * b;
+          if constexpr (kRows == Eigen::Dynamic) {
+            for (int c = 0; c < kBodyCoords; ++c) {
+              const double* column = block + static_cast<std::ptrdiff_t>(m) * c;
+              for (int r = 0; r < m; ++r) out_j[r] += term(column[r], v_b[c]);
+            }
+          } else {
+            // Even and odd columns summed apart: a row of one or a few
+            // entries is otherwise one chain of twelve dependent adds.
+            double even[kRows], odd[kRows];
+            for (int r = 0; r < kRows; ++r) {
+              even[r] = out_j[r];
+              odd[r] = 0.0;
+            }
+            for (int c = 0; c < kBodyCoords; c += 2) {
+              const double* column = block + kRows * c;
+              for (int r = 0; r < kRows; ++r) {
+                even[r] += term(column[r], v_b[c]);
+                odd[r] += term(column[kRows + r], v_b[c + 1]);
+              }
+            }
+            for (int r = 0; r < kRows; ++r) out_j[r] = even[r] + odd[r];
+          }
+        });
   }
 }
 
@@ -209,7 +225,7 @@ TangentKktSolver::TangentKktSolver(const Model& model,
     if ((factorization == SchurFactorization::kAuto ||
          factorization == SchurFactorization::kBlockTree) &&
         block_tree_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index,
-                            structure_->row_joint)) {
+                            structure_->row_joint, GroupsByBodies())) {
       schur_factorization_ = SchurFactorization::kBlockTree;
     } else {
       const CholmodSolver::Ordering ordering =
@@ -387,6 +403,25 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
     }
   }
   if (!status.ok) ThrowSingular(status, t);
+}
+
+std::vector<int> TangentKktSolver::GroupsByBodies() const {
+  std::map<std::vector<int>, int> class_of_bodies;
+  std::vector<int> group_class;
+  group_class.reserve(groups_.size());
+  for (const GroupLayout& group : groups_) {
+    std::vector<int> bodies;
+    for (int k = 0; k < group.num_slots; ++k) {
+      const int b = slot_body_[static_cast<size_t>(group.first_slot + k)];
+      if (b >= 0) bodies.push_back(b);
+    }
+    std::sort(bodies.begin(), bodies.end());
+    bodies.erase(std::unique(bodies.begin(), bodies.end()), bodies.end());
+    group_class.push_back(
+        class_of_bodies.emplace(std::move(bodies), static_cast<int>(class_of_bodies.size()))
+            .first->second);
+  }
+  return group_class;
 }
 
 Mat6 TangentKktSolver::TangentInertia(int b) const {

@@ -176,12 +176,10 @@ TEST(SchurFactorization, BothAgreeOnTheSharedRobots) {
   }
 }
 
-// RATTLE's Newton and projections through either factor: the same trajectory to rounding.
-TEST(SchurFactorization, RattleFollowsTheSameTrajectoryWithEach) {
-  std::mt19937 rng(8);
-  const auto links = testing::RandomChain(12, {"revolute", "universal", "spherical"}, rng);
-  const Model model = testing::BuildChainModel(links, Vec3(0, 0, -9.81));
-  const State start = RandomJointState(model, rng);
+// RATTLE's Newton and projections through each factor: the same trajectory to rounding.
+// Rounding differences are amplified by a chain's sensitivity over 0.2 s (a Lyapunov factor of
+// order e^(λ t) with λ of a few per second): far below 1e-9 still.
+void ExpectSameRattleTrajectory(const Model& model, const State& start, const std::string& scene) {
   for (const SchurFactorization other :
        {SchurFactorization::kSimplicial, SchurFactorization::kBlockTree}) {
     State a = start, b = start;
@@ -189,17 +187,57 @@ TEST(SchurFactorization, RattleFollowsTheSameTrajectoryWithEach) {
     cholmod.schur_factorization = SchurFactorization::kCholmod;
     options.schur_factorization = other;
     Rattle ra(model, RattleOptions{}, cholmod), rb(model, RattleOptions{}, options);
-    ASSERT_EQ(rb.workspace().schur_factorization(), other);
+    ASSERT_EQ(rb.workspace().schur_factorization(), other) << scene;
     for (int n = 0; n < 200; ++n) {
       ra.Step(&a, 1e-3);
       rb.Step(&b, 1e-3);
     }
-    // Rounding differences are amplified by the chain's sensitivity over 0.2 s (a Lyapunov
-    // factor of order e^(λ t) with λ of a few per second): far below 1e-9 still.
-    EXPECT_LE((a.x - b.x).cwiseAbs().maxCoeff(), kAgreement);
+    EXPECT_LE((a.x - b.x).cwiseAbs().maxCoeff(), kAgreement) << scene;
     EXPECT_LE((a.xdot - b.xdot).cwiseAbs().maxCoeff(),
-              kAgreement * (1.0 + a.xdot.cwiseAbs().maxCoeff()));
+              kAgreement * (1.0 + a.xdot.cwiseAbs().maxCoeff()))
+        << scene;
   }
+}
+
+TEST(SchurFactorization, RattleFollowsTheSameTrajectoryWithEach) {
+  std::mt19937 rng(8);
+  const auto links = testing::RandomChain(12, {"revolute", "universal", "spherical"}, rng);
+  const Model model = testing::BuildChainModel(links, Vec3(0, 0, -9.81));
+  ExpectSameRattleTrajectory(model, RandomJointState(model, rng), "random chain of 12");
+}
+
+// Dampers on the joints' coordinates are compliant rows on the joint's two bodies, which the
+// block tree factors in one block with the joint's rows (rows renumbered inside the factor).
+// Damping from weak (explicit to O(h³)) to strong (h d over the link's inertia of order 1,
+// implicit) on chains of one, two (the whole system one block per joint) and twelve links.
+TEST(SchurFactorization, RattleFollowsTheSameTrajectoryWithDampedJoints) {
+  std::mt19937 rng(21);
+  for (const int n : {1, 2, 12}) {
+    auto links = testing::RandomChain(n, {"revolute", "prismatic", "universal"}, rng);
+    for (size_t i = 0; i < links.size(); ++i) links[i].damping = i % 2 == 0 ? 0.05 : 500.0;
+    const Model model = testing::BuildChainModel(links, Vec3(0, 0, -9.81));
+    ASSERT_GT(model.num_compliant_groups(), 0);
+    ExpectSameRattleTrajectory(model, RandomJointState(model, rng),
+                               "damped chain of " + std::to_string(n));
+  }
+}
+
+// The damped shared robots (the panda, the z1, the double pendulum: every joint damped in its
+// URDF), as the Robot benchmarks step them.
+TEST(SchurFactorization, RattleFollowsTheSameTrajectoryOnTheDampedSharedRobots) {
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
+  const JointRegistry registry = JointRegistry::WithBuiltins();
+  std::mt19937 rng(4);
+  int damped = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::kSharedRobots)) {
+    if (entry.path().extension() != ".urdf") continue;
+    const UrdfModel robot = LoadUrdfFile(entry.path(), registry);
+    if (robot.model.num_compliant_groups() == 0) continue;
+    ++damped;
+    ExpectSameRattleTrajectory(robot.model, RandomJointState(robot.model, rng),
+                               entry.path().stem().string());
+  }
+  EXPECT_GE(damped, 3);  // the panda, the z1 and the double pendulum
 }
 
 }  // namespace

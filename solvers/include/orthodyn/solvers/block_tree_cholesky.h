@@ -13,7 +13,11 @@ namespace orthodyn {
 /// (found by maximum cardinality search at Analyze()) L has exactly S's blocks, so each step is a
 /// handful of dense products on a joint's 5 × 5 or 5 × 3 blocks, with the joint's row count known
 /// at compile time for the built-in joints, instead of SimplicialCholesky's entry-by-entry
-/// bookkeeping. Rows keep their numbering: no permutation on the way in or out.
+/// bookkeeping. Groups that the caller puts in one class and that have the same neighbours (a
+/// joint and the damper on its coordinate, on the same two bodies) are one block: a 6 × 6 block
+/// per body instead of a 5 × 5, a 1 × 1 and seven small ones between them, where the cost is in
+/// the number of blocks, not in their flops. Rows keep their numbering unless groups are merged;
+/// then Solve() permutes on the way in and out.
 /// S is written straight into the factor's block storage (StorageIndex() maps the pattern's
 /// entries there): a value array in the pattern's order would be one more copy of S per
 /// factorization, and at 10⁵ bodies one more pass over memory. Allocates nothing after Analyze().
@@ -21,10 +25,12 @@ namespace orthodyn {
 class ORTHODYN_EXPORT BlockTreeCholesky {
  public:
   /// Analyses the n × n lower-triangular pattern (CSC, rows sorted) with row r in group
-  /// row_group[r] (each group's rows contiguous). False, keeping nothing, when the groups have no
-  /// elimination order without fill (a closed loop) or a group's rows are not contiguous.
+  /// row_group[r] (each group's rows contiguous). Groups g of one group_class[g] (empty: every
+  /// group its own) with the same neighbours are factored as one block. False, keeping nothing,
+  /// when the groups have no elimination order without fill (a closed loop) or a group's rows
+  /// are not contiguous.
   bool Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index,
-               const std::vector<int>& row_group);
+               const std::vector<int>& row_group, const std::vector<int>& group_class = {});
   /// The blocks, column-major, each block's upper part zero where it is a diagonal block; entry
   /// k of the analysed pattern (in the order of row_index) lives at StorageIndex(k). The caller
   /// zeroes and fills them before each Factorize(), which overwrites them with the factor.
@@ -34,7 +40,7 @@ class ORTHODYN_EXPORT BlockTreeCholesky {
     return a_to_storage_[static_cast<size_t>(value_index)];
   }
   /// storage (r, c) *= scale[r] scale[c] over every stored entry: the symmetric equilibration.
-  void ScaleSymmetric(const double* scale);
+  void ScaleSymmetric(const double* scale_by_row);
   FactorStatus Factorize();
   /// x = A⁻¹ b with the current factor; b and x have n entries and may alias.
   [[nodiscard]] FactorStatus Solve(const double* b, double* x);
@@ -70,6 +76,12 @@ class ORTHODYN_EXPORT BlockTreeCholesky {
   std::vector<Block> blocks_;
   std::vector<double> storage_;  // every block, column-major
   std::vector<int> a_to_storage_;
+  // Where groups are merged, each row's position in the factor's numbering and back (empty when
+  // every row keeps its number).
+  std::vector<int> position_of_row_, row_at_position_;
+  int RowAt(int position) const {
+    return row_at_position_.empty() ? position : row_at_position_[static_cast<size_t>(position)];
+  }
   std::vector<double> work_;     // n
   std::vector<double> scratch_;  // the largest group's rows
   int num_analyses_ = 0;

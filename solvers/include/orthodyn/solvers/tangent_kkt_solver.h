@@ -268,6 +268,9 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// Factors the primary solver's configuration (its Jacobians, splits and tangent inertias).
   void FactorizeAsPassage(const TangentKktSolver& primary);
   FactorStatus FillAndFactor();
+  /// Per row group, one class per set of bodies: a joint and the compliant rows on its two
+  /// bodies are one block of the block-tree factor.
+  std::vector<int> GroupsByBodies() const;
   /// Body b's M₆ at the factored configuration (Tᵀ M T at R̄).
   Mat6 TangentInertia(int b) const;
   void MultiplyAbsJointJacobianOfGroup(int j, const Eigen::VectorXd& x);
