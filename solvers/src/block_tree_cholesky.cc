@@ -11,6 +11,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "cholesky_factor_inverse.h"
 #include "orthodyn/core/error.h"
 #include "small_blocks.h"
 
@@ -46,47 +47,6 @@ std::vector<int> MaximumCardinalityOrder(const std::vector<std::vector<int>>& ad
   }
   std::reverse(visit.begin(), visit.end());
   return visit;
-}
-
-// D = L⁻¹ for L the lower Cholesky factor of the m × m block D, in place (lower part read and
-// written): every later use of the diagonal block (the blocks below it, the solves) multiplies by
-// L⁻¹, a dense product, where L itself would need a dependent substitution with a division per
-// row. False at the first pivot that is not positive and finite, with its column and value.
-template <int M>
-bool InvertFactorOfDiagonal(double* D, int m, double* inverse_diagonal, int* failed_column,
-                            double* failed_pivot) {
-  const int rows = M == Eigen::Dynamic ? m : M;
-  for (int c = 0; c < rows; ++c) {
-    double pivot = D[c + rows * c];
-    for (int p = 0; p < c; ++p) pivot -= D[c + rows * p] * D[c + rows * p];
-    if (!(pivot > 0.0) || !std::isfinite(pivot)) {
-      *failed_column = c;
-      *failed_pivot = pivot;
-      return false;
-    }
-    // √p and 1/p do not depend on each other: the next column waits for one of them, not for
-    // a square root and then a division (the pivots of a chain are one dependent sequence).
-    const double inverse = std::sqrt(pivot) * (1.0 / pivot);
-    inverse_diagonal[c] = inverse;
-    for (int r = c + 1; r < rows; ++r) {
-      double value = D[r + rows * c];
-      for (int p = 0; p < c; ++p) value -= D[r + rows * p] * D[c + rows * p];
-      D[r + rows * c] = value * inverse;
-    }
-  }
-  // L⁻¹ column by column, top down: X_cc = 1 / L_cc, X_rc = −(Σ_{c ≤ p < r} L_rp X_pc) / L_rr.
-  // Entry (r, c) is read as L before it is overwritten by X, and the columns right of c, still L,
-  // are what it reads of row r; L's diagonal is only ever needed as its inverse.
-  for (int c = 0; c < rows; ++c) {
-    const double x_cc = inverse_diagonal[c];
-    for (int r = c + 1; r < rows; ++r) {
-      double sum = D[r + rows * c] * x_cc;
-      for (int p = c + 1; p < r; ++p) sum += D[r + rows * p] * D[p + rows * c];
-      D[r + rows * c] = -sum * inverse_diagonal[r];
-    }
-    D[c + rows * c] = x_cc;
-  }
-  return true;
 }
 
 // y = X y for the m × m block X (zero above its diagonal, as every diagonal block is: the full
@@ -356,8 +316,8 @@ FactorStatus BlockTreeCholesky::Factorize() {
       double* L_inverse = storage + blocks_[static_cast<size_t>(group.diagonal_block)].offset;
       int failed_column = 0;
       double failed_pivot = 0.0;
-      if (!InvertFactorOfDiagonal<M>(L_inverse, m, scratch_.data(), &failed_column,
-                                     &failed_pivot)) {
+      if (!internal::InvertCholeskyFactor<M>(L_inverse, m, scratch_.data(), &failed_column,
+                                             &failed_pivot)) {
         status.ok = false;
         status.singular = std::isfinite(failed_pivot);
         status.failed_row = RowAt(group.first_row + failed_column);

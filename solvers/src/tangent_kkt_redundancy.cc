@@ -49,7 +49,14 @@ RedundantRows TangentKktSolver::DetectRedundantRows(double tolerance) const {
   std::vector<Eigen::Triplet<double>> entries;
   for (int j = 0; j < model.num_joints(); ++j) {
     const GroupLayout& group = groups_[static_cast<size_t>(j)];
-    const auto A = A_[static_cast<size_t>(j)];
+    // G T from G: on the Schur path A_ holds it whitened, which would change the rows' scaling
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(group.rows, kTangentDim * group.num_slots);
+    for (int k = 0; k < group.num_slots; ++k) {
+      if (slot_body_[static_cast<size_t>(group.first_slot + k)] >= 0) {
+        TangentJacobianOfSlot(j, k,
+                              A.data() + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k);
+      }
+    }
     for (int r = 0; r < group.rows; ++r) {
       double norm2 = 0.0;
       for (int k = 0; k < group.num_slots; ++k) {

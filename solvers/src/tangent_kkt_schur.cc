@@ -14,16 +14,15 @@
 namespace orthodyn {
 namespace {
 
-// values[col_start[c] + row_step r] += (A_b Y_b)(r, c) for one coupling block: A_b is the joint's
-// m_r × 6 column block of the shared body (column-major), Y_b its 6 × m_c row block (column stride
-// y_stride). Only the lower part of a diagonal block is stored.
+// values[col_start[c] + row_step r] += (B_r B_cᵀ)(r, c) for one coupling block: B_r and B_c are
+// the two joints' whitened m × 6 column blocks of the shared body (column-major, contiguous). Only
+// the lower part of a diagonal block is stored.
 template <int MR, int MC>
-void ScatterBlockProduct(const double* a, const double* y, int y_stride, bool diagonal,
-                         const int* col_start, int row_step, double* values) {
-  const Eigen::Map<const Eigen::Matrix<double, MR, kTangentDim>> A(a);
-  const Eigen::Map<const Eigen::Matrix<double, kTangentDim, MC>, 0, Eigen::OuterStride<>> Y(
-      y, Eigen::OuterStride<>(y_stride));
-  const Eigen::Matrix<double, MR, MC> product = A.lazyProduct(Y);
+void ScatterBlockProduct(const double* b_r, const double* b_c, bool diagonal, const int* col_start,
+                         int row_step, double* values) {
+  const Eigen::Map<const Eigen::Matrix<double, MR, kTangentDim>> B_r(b_r);
+  const Eigen::Map<const Eigen::Matrix<double, MC, kTangentDim>> B_c(b_c);
+  const Eigen::Matrix<double, MR, MC> product = B_r.lazyProduct(B_c.transpose());
   for (int ci = 0; ci < MC; ++ci) {
     double* out = values + col_start[ci];
     for (int ri = diagonal ? ci : 0; ri < MR; ++ri) out[row_step * ri] += product(ri, ci);
@@ -31,15 +30,14 @@ void ScatterBlockProduct(const double* a, const double* y, int y_stride, bool di
 }
 
 // The same for a joint of unusual size (plugins), without a temporary.
-void ScatterBlockProductAnySize(const double* a, const double* y, int y_stride, bool diagonal,
+void ScatterBlockProductAnySize(const double* b_r, const double* b_c, bool diagonal,
                                 const int* col_start, int row_step, double* values, int m_r,
                                 int m_c) {
   for (int ci = 0; ci < m_c; ++ci) {
-    const double* y_col = y + static_cast<ptrdiff_t>(y_stride) * ci;
     double* out = values + col_start[ci];
     for (int ri = diagonal ? ci : 0; ri < m_r; ++ri) {
       double sum = 0.0;
-      for (int k = 0; k < kTangentDim; ++k) sum += a[ri + m_r * k] * y_col[k];
+      for (int k = 0; k < kTangentDim; ++k) sum += b_r[ri + m_r * k] * b_c[ci + m_c * k];
       out[row_step * ri] += sum;
     }
   }
@@ -98,34 +96,33 @@ FactorStatus TangentKktSolver::FillSchur(const SchurPlacement& placement, double
   const int* col_start = placement.col_start.data();
   for (size_t i = 0; i < structure_->couplings.size(); ++i) {
     const KktStructure::Coupling& c = structure_->couplings[i];
-    const auto A_r = A_[static_cast<size_t>(c.row_joint)];
-    const auto Y_c = Y_[static_cast<size_t>(c.col_joint)];
-    const double* a = A_r.data() + A_r.rows() * kTangentDim * c.row_slot;  // m_r × 6
-    const double* y = Y_c.data() + kTangentDim * c.col_slot;               // 6 × m_c, stride
+    const auto B_r = A_[static_cast<size_t>(c.row_joint)];
+    const auto B_c = A_[static_cast<size_t>(c.col_joint)];
+    const double* a = B_r.data() + B_r.rows() * kTangentDim * c.row_slot;  // m_r × 6
+    const double* y = B_c.data() + B_c.rows() * kTangentDim * c.col_slot;  // m_c × 6
     const bool diagonal = c.diagonal();
     const int row_step = placement.row_step[i];
-    const auto m_r = static_cast<int>(A_r.rows());
-    const auto m_c = static_cast<int>(Y_c.cols());
-    const auto y_stride = static_cast<int>(Y_c.rows());
+    const auto m_r = static_cast<int>(B_r.rows());
+    const auto m_c = static_cast<int>(B_c.rows());
     // The common joint sizes get fixed-size products (vectorized, unrolled); others the loop.
     if (m_r == 5 && m_c == 5) {
-      ScatterBlockProduct<5, 5>(a, y, y_stride, diagonal, col_start, row_step, values);
+      ScatterBlockProduct<5, 5>(a, y, diagonal, col_start, row_step, values);
     } else if (m_r == 3 && m_c == 3) {
-      ScatterBlockProduct<3, 3>(a, y, y_stride, diagonal, col_start, row_step, values);
+      ScatterBlockProduct<3, 3>(a, y, diagonal, col_start, row_step, values);
     } else if (m_r == 5 && m_c == 3) {
-      ScatterBlockProduct<5, 3>(a, y, y_stride, diagonal, col_start, row_step, values);
+      ScatterBlockProduct<5, 3>(a, y, diagonal, col_start, row_step, values);
     } else if (m_r == 3 && m_c == 5) {
-      ScatterBlockProduct<3, 5>(a, y, y_stride, diagonal, col_start, row_step, values);
+      ScatterBlockProduct<3, 5>(a, y, diagonal, col_start, row_step, values);
     } else if (m_r == 6 && m_c == 6) {
-      ScatterBlockProduct<6, 6>(a, y, y_stride, diagonal, col_start, row_step, values);
+      ScatterBlockProduct<6, 6>(a, y, diagonal, col_start, row_step, values);
     } else if (m_r == 1 && m_c == 5) {  // a compliant joint-coordinate row and a revolute
-      ScatterBlockProduct<1, 5>(a, y, y_stride, diagonal, col_start, row_step, values);
+      ScatterBlockProduct<1, 5>(a, y, diagonal, col_start, row_step, values);
     } else if (m_r == 5 && m_c == 1) {
-      ScatterBlockProduct<5, 1>(a, y, y_stride, diagonal, col_start, row_step, values);
+      ScatterBlockProduct<5, 1>(a, y, diagonal, col_start, row_step, values);
     } else if (m_r == 1 && m_c == 1) {
-      ScatterBlockProduct<1, 1>(a, y, y_stride, diagonal, col_start, row_step, values);
+      ScatterBlockProduct<1, 1>(a, y, diagonal, col_start, row_step, values);
     } else {
-      ScatterBlockProductAnySize(a, y, y_stride, diagonal, col_start, row_step, values, m_r, m_c);
+      ScatterBlockProductAnySize(a, y, diagonal, col_start, row_step, values, m_r, m_c);
     }
     col_start += m_c;
   }
@@ -181,15 +178,23 @@ FactorStatus TangentKktSolver::FillSchur(const SchurPlacement& placement, double
   return status;
 }
 
-// ν = M₆⁻¹ (ρ + Aᵀ μ) with S μ = σ − A M₆⁻¹ ρ, i.e. μ = D Ŝ⁻¹ D (σ − A M₆⁻¹ ρ). On entry nu_
+// ν = M₆⁻¹ (ρ + Aᵀ μ) with S μ = σ − A M₆⁻¹ ρ, i.e. μ = D Ŝ⁻¹ D (σ − A M₆⁻¹ ρ), through the
+// whitened blocks B = A Wᵀ (M₆⁻¹ = Wᵀ W): ν = Wᵀ (W ρ + Bᵀ μ) and S μ = σ − B (W ρ). On entry nu_
 // holds ρ; on exit ν.
 void TangentKktSolver::SolveSchurOnce(const Eigen::VectorXd& sigma, Eigen::VectorXd* mu) {
   const Model& model = *model_;
-  for (int b = 0; b < model.num_bodies(); ++b) {
+  const int nb = model.num_bodies();
+  for (int b = 0; b < nb; ++b) {
     const auto ib = static_cast<size_t>(b);
-    nu_[ib] = M6_inverse_[ib] * nu_[ib];  // aliasing: Eigen evaluates into a temporary
+    nu_[ib] = whitening_[ib] * nu_[ib];  // aliasing: Eigen evaluates into a temporary
   }
-  if (structure_->num_rows == 0) return;
+  if (structure_->num_rows == 0) {
+    for (int b = 0; b < nb; ++b) {
+      const auto ib = static_cast<size_t>(b);
+      nu_[ib] = whitening_[ib].transpose() * nu_[ib];
+    }
+    return;
+  }
   mu_rhs_ = sigma;
   for (int j = 0; j < structure_->num_groups; ++j) {
     const GroupLayout& group = groups_[static_cast<size_t>(j)];
@@ -208,14 +213,18 @@ void TangentKktSolver::SolveSchurOnce(const Eigen::VectorXd& sigma, Eigen::Vecto
   mu->array() *= scale_.array();
   for (int j = 0; j < structure_->num_groups; ++j) {
     const GroupLayout& group = groups_[static_cast<size_t>(j)];
-    const double* Y_j = Y_[static_cast<size_t>(j)].data();
-    const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(kTangentDim) * group.num_slots;
-    internal::ForEachBodySlot(group.rows, slot_body_.data() + group.first_slot, group.num_slots,
-                              [&](auto fixed_rows, int k, int b) {
-                                internal::AddBlockTimes<decltype(fixed_rows)::value, kTangentDim>(
-                                    Y_j + kTangentDim * k, stride, group.rows,
-                                    mu->data() + group.offset, nu_[static_cast<size_t>(b)].data());
-                              });
+    const double* B_j = A_[static_cast<size_t>(j)].data();
+    internal::ForEachBodySlot(
+        group.rows, slot_body_.data() + group.first_slot, group.num_slots,
+        [&](auto fixed_rows, int k, int b) {
+          internal::AddTransposedBlockTimes<decltype(fixed_rows)::value, kTangentDim>(
+              B_j + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k, group.rows,
+              mu->data() + group.offset, nu_[static_cast<size_t>(b)].data());
+        });
+  }
+  for (int b = 0; b < nb; ++b) {
+    const auto ib = static_cast<size_t>(b);
+    nu_[ib] = whitening_[ib].transpose() * nu_[ib];
   }
 }
 
@@ -232,13 +241,14 @@ void TangentKktSolver::SchurResidual(const Eigen::VectorXd& mu) {
   sigma_residual_ = sigma_;
   for (int j = 0; j < structure_->num_groups; ++j) {
     const GroupLayout& group = groups_[static_cast<size_t>(j)];
-    const double* A_j = A_[static_cast<size_t>(j)].data();
     const double* mu_j = mu.data() + group.offset;
     internal::ForEachBodySlot(
         group.rows, slot_body_.data() + group.first_slot, group.num_slots,
         [&](auto fixed_rows, int k, int b) {
           constexpr int kRows = decltype(fixed_rows)::value;
-          const double* block = A_j + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k;
+          // A itself, not the whitened block: the residual is the unformed system's
+          double* block = tangent_block_.data();
+          TangentJacobianOfSlot(j, k, block);
           internal::SubtractBlockTimes<kRows, kTangentDim>(block, group.rows,
                                                            nu_[static_cast<size_t>(b)].data(),
                                                            sigma_residual_.data() + group.offset);

@@ -17,7 +17,7 @@
 #include "orthodyn/core/model.h"
 #include "orthodyn/solvers/joint_inputs.h"
 #include "small_blocks.h"
-#include "tangent_inertia_inverse.h"
+#include "tangent_inertia_whitening.h"
 
 namespace orthodyn {
 namespace {
@@ -86,23 +86,6 @@ Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
   return M6;
 }
 
-// Y = M₆⁻¹ Aᵀ for one body's m × 6 block of a joint's A (contiguous, m rows) into its 6 × m block
-// of Y (column stride 6 × the joint's bodies), in fixed-size arithmetic for the common row counts.
-template <typename ABlock, typename YBlock>
-void MultiplyInverseByTransposed(const Mat6& M6_inverse, const ABlock& A, YBlock& Y) {
-  internal::WithRowCount(static_cast<int>(A.rows()), [&](auto fixed_rows) {
-    constexpr int kRows = decltype(fixed_rows)::value;
-    if constexpr (kRows == Eigen::Dynamic) {
-      Y.noalias() = M6_inverse * A.transpose();
-    } else {
-      const Eigen::Map<const Eigen::Matrix<double, kRows, kTangentDim>> A_fixed(A.data());
-      Eigen::Map<Eigen::Matrix<double, kTangentDim, kRows>, 0, Eigen::OuterStride<>> Y_fixed(
-          Y.data(), Eigen::OuterStride<>(Y.outerStride()));
-      Y_fixed.noalias() = M6_inverse.lazyProduct(A_fixed.transpose());
-    }
-  });
-}
-
 // out = (block product of each group's Jacobian blocks with its bodies' entries of v), group by
 // group, as Σ term(G_rc, v_c): G v, or |G| |v| for round-off bounds. Column by column over the
 // contiguous blocks: a joint has a handful of rows. Groups [first_group, end_group); out is
@@ -166,28 +149,32 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   const int nb = model.num_bodies();
   R_.assign(static_cast<size_t>(nb), Mat3::Identity());
   Q_.assign(static_cast<size_t>(nb), Mat3::Identity());
-  // Only the augmented path keeps M₆ itself: the Schur path needs M₆⁻¹, and M₆ again only to
-  // refine (TangentInertia), which at 10⁵ bodies saves a 288-byte store per body per factorization.
+  // Only the augmented path keeps M₆ itself: the Schur path needs its whitening W, and M₆ again
+  // only to refine (TangentInertia), which at 10⁵ bodies saves a 288-byte store per body per
+  // factorization.
   if (structure_->use_augmented) {
     M6_.reserve(static_cast<size_t>(nb));
     for (int b = 0; b < nb; ++b) M6_.push_back(model.body(BodyIndex(b)).tangent_inertia());
+  } else {
+    whitening_.assign(static_cast<size_t>(nb), Mat6::Identity());
   }
-  M6_inverse_.assign(static_cast<size_t>(nb), Mat6::Identity());
   normal_.assign(static_cast<size_t>(nb), Mat34::Zero());
   nu_.assign(static_cast<size_t>(nb), Vec6::Zero());
   residual_.assign(static_cast<size_t>(nb), Mat34::Zero());
-  size_t entries = 0, slots = 0;  // of G (m × 12 k per joint; A and Y are half of it)
+  size_t entries = 0, slots = 0;  // of G (m × 12 k per joint; A is half of it)
+  int largest_group = 0;
   for (int j = 0; j < structure_->num_groups; ++j) {
     const Joint& joint = model.row_group(j);
     entries += static_cast<size_t>(joint.num_rows()) * kBodyCoords * joint.bodies().size();
     slots += joint.bodies().size();
+    largest_group = std::max(largest_group, joint.num_rows());
   }
   const auto num_groups = static_cast<size_t>(structure_->num_groups);
   groups_.reserve(num_groups);
   slot_body_.reserve(slots);
   G_.Reserve(num_groups, entries);
   A_.Reserve(num_groups, entries / 2);
-  Y_.Reserve(num_groups, entries / 2);
+  tangent_block_.assign(static_cast<size_t>(largest_group) * kTangentDim, 0.0);
   for (int j = 0; j < structure_->num_groups; ++j) {
     const Joint& joint = model.row_group(j);
     const int m = joint.num_rows();
@@ -196,7 +183,6 @@ TangentKktSolver::TangentKktSolver(const Model& model,
     for (const BodyIndex b : joint.bodies()) slot_body_.push_back(b == kWorld ? -1 : b.value());
     G_.Add(m, kBodyCoords * k);
     A_.Add(m, kTangentDim * k);
-    Y_.Add(kTangentDim * k, m);
   }
   sigma_.setZero(structure_->num_rows);
   mu_rhs_.setZero(structure_->num_rows);
@@ -337,9 +323,9 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
     R_[ib] = R;
     Q_[ib] = Q;
     const Mat6 M6 = TangentInertiaAt(body, Q, R);
-    if (structure_->use_augmented) M6_[ib] = M6;
-    if (body.has_definite_tangent_inertia() &&
-        !internal::InvertTangentInertia(M6, &M6_inverse_[ib])) {
+    if (structure_->use_augmented) {
+      M6_[ib] = M6;
+    } else if (!internal::WhitenTangentInertia(M6, &whitening_[ib])) {
       throw NumericalError(
           fmt::format("t = {:.6g}: body '{}': the 6×6 tangent inertia is not positive definite "
                       "at this configuration; R is far from a rotation",
@@ -358,16 +344,18 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       auto A = A_[static_cast<size_t>(j)].middleCols<kTangentDim>(kTangentDim * k);
-      auto Y = Y_[static_cast<size_t>(j)].middleRows<kTangentDim>(kTangentDim * k);
       if (b == kWorld) {
         A.setZero();
-        Y.setZero();
         continue;
       }
       const auto ib = static_cast<size_t>(b.value());
-      TangentJacobian(G.data() + G.rows() * kBodyCoords * k, static_cast<int>(G.rows()), Q_[ib],
-                      R_[ib], A.data());
-      if (!structure_->use_augmented) MultiplyInverseByTransposed(M6_inverse_[ib], A, Y);
+      const int m = static_cast<int>(G.rows());
+      TangentJacobian(G.data() + G.rows() * kBodyCoords * k, m, Q_[ib], R_[ib], A.data());
+      if (!structure_->use_augmented) {
+        internal::WithRowCount(m, [&](auto fixed_rows) {
+          internal::WhitenJacobianBlock<decltype(fixed_rows)::value>(whitening_[ib], m, A.data());
+        });
+      }
     }
   }
   bool detected = false;
@@ -424,6 +412,14 @@ std::vector<int> TangentKktSolver::GroupsByBodies() const {
   return group_class;
 }
 
+void TangentKktSolver::TangentJacobianOfSlot(int j, int k, double* a) const {
+  const GroupLayout& group = groups_[static_cast<size_t>(j)];
+  const auto b = static_cast<size_t>(slot_body_[static_cast<size_t>(group.first_slot + k)]);
+  TangentJacobian(
+      G_[static_cast<size_t>(j)].data() + static_cast<std::ptrdiff_t>(group.rows) * kBodyCoords * k,
+      group.rows, Q_[b], R_[b], a);
+}
+
 Mat6 TangentKktSolver::TangentInertia(int b) const {
   const auto ib = static_cast<size_t>(b);
   return TangentInertiaAt(model_->body(BodyIndex(b)), Q_[ib], R_[ib]);
@@ -434,7 +430,19 @@ void TangentKktSolver::FactorizeAsPassage(const TangentKktSolver& primary) {
   Q_ = primary.Q_;
   for (int b = 0; b < model_->num_bodies(); ++b) M6_[static_cast<size_t>(b)] = TangentInertia(b);
   G_ = primary.G_;
-  A_ = primary.A_;
+  // The primary's A is whitened by its bodies' factors (Schur path): A itself again, from G.
+  for (int j = 0; j < structure_->num_groups; ++j) {
+    const GroupLayout& group = groups_[static_cast<size_t>(j)];
+    for (int k = 0; k < group.num_slots; ++k) {
+      double* a = A_[static_cast<size_t>(j)].data() +
+                  static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k;
+      if (slot_body_[static_cast<size_t>(group.first_slot + k)] < 0) {
+        std::fill_n(a, group.rows * kTangentDim, 0.0);
+      } else {
+        TangentJacobianOfSlot(j, k, a);
+      }
+    }
+  }
   t_ = primary.t_;
   const FactorStatus status = FillAndFactor();
   if (!status.ok) ThrowSingular(status, t_);

@@ -194,14 +194,17 @@ class ORTHODYN_EXPORT TangentKktSolver {
   };
   SchurPlacement schur_placement_;  // Schur path
   bool keep_abs_jacobian_x_ = false;
-  Eigen::VectorXd abs_jacobian_x_;       // |G| |x| per row, when kept
-  std::vector<Mat3> R_;                  // R̄ per body
-  std::vector<Mat3> Q_;                  // R̄⁻ᵀ per body
-  std::vector<Mat6> M6_;                 // per body: Tᵀ M T at R̄, augmented path only
-  std::vector<Mat6> M6_inverse_;         // per body, Schur path only
-  JointBlocks G_;                        // per joint: m × 12 nb
-  JointBlocks A_;                        // per joint: m × 6 nb, G T
-  JointBlocks Y_;                        // per joint: 6 nb × m, M₆⁻¹ Aᵀ per body block
+  Eigen::VectorXd abs_jacobian_x_;  // |G| |x| per row, when kept
+  std::vector<Mat3> R_;             // R̄ per body
+  std::vector<Mat3> Q_;             // R̄⁻ᵀ per body
+  std::vector<Mat6> M6_;            // per body: Tᵀ M T at R̄, augmented path only
+  // Schur path, per body: W = L⁻¹ for M₆ = L Lᵀ (tangent_inertia_whitening.h).
+  std::vector<Mat6> whitening_;
+  JointBlocks G_;  // per joint: m × 12 nb
+  // Per joint, m × 6 nb: G T on the augmented path; on the Schur path G T Wᵀ per body block
+  // (S = A Aᵀ then), A itself formed again where needed (TangentJacobianOfSlot).
+  JointBlocks A_;
+  std::vector<double> tangent_block_;    // one body block of G T, the largest group's
   std::vector<Mat34> normal_;            // per body: the normal part [R S | 0]
   std::vector<Vec6> nu_;                 // per body: tangent velocity
   mutable std::vector<Mat34> residual_;  // per body: M u − r − Gᵀμ, for RecoverLambda
@@ -271,6 +274,9 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// Per row group, one class per set of bodies: a joint and the compliant rows on its two
   /// bodies are one block of the block-tree factor.
   std::vector<int> GroupsByBodies() const;
+  /// G T of slot k of group j at the factored configuration (m × 6, column-major), from G: on the
+  /// Schur path A_ holds it whitened.
+  void TangentJacobianOfSlot(int j, int k, double* a) const;
   /// Body b's M₆ at the factored configuration (Tᵀ M T at R̄).
   Mat6 TangentInertia(int b) const;
   void MultiplyAbsJointJacobianOfGroup(int j, const Eigen::VectorXd& x);
