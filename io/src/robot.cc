@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "orthodyn/core/body.h"
 #include "orthodyn/core/error.h"
@@ -88,7 +89,29 @@ struct Robot::Impl {
     for (const auto& element : urdf.model.force_elements()) {
       has_nonconservative_elements = has_nonconservative_elements || !element->is_conservative();
     }
+    SetUpJointSpaceDampers();
     SetUpQueries();
+  }
+
+  // The compliant elements (URDF <dynamics>, the scene's joint spring-dampers) as forces for
+  // forward dynamics from (q, v): a spring-damper on a tree joint's coordinates is
+  // τ = −k (q − q₀) − d v in joint space, where q and v are given, added to the efforts instead
+  // of being evaluated from the bodies (its velocity map and the joint's coordinates again, per
+  // element); the other compliant elements are evaluated as they are.
+  void SetUpJointSpaceDampers() {
+    const Model& m = urdf.model;
+    const auto& elements = m.force_elements();
+    for (size_t i = 0; i < elements.size(); ++i) {
+      if (!m.is_compliant_element(i)) continue;
+      const auto* spring = dynamic_cast<const JointSpringDamper*>(elements[i].get());
+      if (spring != nullptr && space.velocity_offset(spring->joint()) >= 0 &&
+          space.position_offset(spring->joint()) >= 0) {
+        joint_space_dampers.push_back({space.position_offset(spring->joint()),
+                                       space.velocity_offset(spring->joint()), spring});
+      } else {
+        other_compliant_elements.push_back(i);
+      }
+    }
   }
 
   // The queries' buffers, sized once so that the queries allocate nothing.
@@ -367,13 +390,37 @@ struct Robot::Impl {
   }
 
   // Forward dynamics at `s` under joint-space efforts, into `dynamics`; leaves the velocity maps
-  // at s in `maps`.
-  void CalcDynamics(const State& s, const Eigen::VectorXd& efforts) {
+  // at s in `maps`. With `compliant_in_efforts`, the efforts already hold the joint-space
+  // dampers' (AddJointSpaceDampers) and only the other compliant elements are evaluated here.
+  void CalcDynamics(const State& s, const Eigen::VectorXd& efforts,
+                    bool compliant_in_efforts = false) {
     dynamics_current = false;
     extra_force.setZero();
     space.CalcVelocityMaps(s, &maps);
     space.AddEffort(maps, efforts, extra_force);
-    CalcForwardDynamics(model(), s, &dynamics, &extra_force);
+    if (!compliant_in_efforts) {
+      CalcForwardDynamics(model(), s, &dynamics, &extra_force);
+      return;
+    }
+    const auto& elements = model().force_elements();
+    for (const size_t i : other_compliant_elements) {
+      elements[i]->AddGeneralizedForce(model(), s, extra_force);
+    }
+    CalcForwardDynamics(model(), s, &dynamics, &extra_force, ForceSelection::kExplicitOnly);
+  }
+
+  // efforts += −k (q − q₀) − d v of each joint-space damper, at the q_space and v_space that
+  // Place() just set.
+  void AddJointSpaceDampers(Eigen::VectorXd* efforts) const {
+    for (const JointSpaceDamper& e : joint_space_dampers) {
+      const JointSpringDamper& spring = *e.element;
+      const Eigen::Index n = spring.rest_position().size();
+      auto tau = efforts->segment(e.v_offset, n);
+      if (spring.damping() != 0.0) tau -= spring.damping() * v_space.segment(e.v_offset, n);
+      if (spring.stiffness() != 0.0) {
+        tau -= spring.stiffness() * (q_space.segment(e.q_offset, n) - spring.rest_position());
+      }
+    }
   }
 
   void EnsureDynamicsAtState() {
@@ -386,6 +433,12 @@ struct Robot::Impl {
   std::optional<BodyIndex> base;
   JointSpace space;
   JointVelocityMaps maps;  // at the state of the last CalcDynamics
+  struct JointSpaceDamper {
+    int q_offset, v_offset;
+    const JointSpringDamper* element;
+  };
+  std::vector<JointSpaceDamper> joint_space_dampers;
+  std::vector<size_t> other_compliant_elements;
   UrdfJointMap map;
   std::unique_ptr<Integrator> integrator;
   bool controlled = false;  // error control: each Step(h) is an Advance over h
@@ -707,7 +760,8 @@ void Robot::ForwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
   r.SetBase(&r.scratch, base, base_twist);
   r.Place(q, v, &r.scratch);
   r.MapEfforts(tau, &r.query_tau_space);
-  r.CalcDynamics(r.scratch, r.query_tau_space);
+  r.AddJointSpaceDampers(&r.query_tau_space);
+  r.CalcDynamics(r.scratch, r.query_tau_space, /*compliant_in_efforts=*/true);
   r.space.GetVelocityDerivatives(r.scratch, r.maps, r.dynamics.xddot, &r.vdot_space);
   if (qdd->size() != r.map.num_velocities()) qdd->resize(r.map.num_velocities());
   r.map.FromSpaceVelocities(r.vdot_space, qdd);

@@ -45,13 +45,13 @@ void CalcGamma(const Model& model, const State& state, SolverScratch* scratch) {
 }  // namespace internal
 
 void CalcForwardDynamics(const Model& model, const State& state, Workspace* ws,
-                         const Eigen::VectorXd* extra_force) {
+                         const Eigen::VectorXd* extra_force, ForceSelection selection) {
   ws->CheckBelongsTo(model);
   internal::CheckStateSizes(model, state, "CalcForwardDynamics()");
   internal::CheckExtraForceSize(model, extra_force, "CalcForwardDynamics()");
   internal::SolverScratch& s = ws->scratch();
   s.inputs.Bind(state.x, &state.xdot, state.t, &state.reference_positions);
-  CalcGeneralizedForces(model, state, s.f);
+  CalcGeneralizedForces(model, state, s.f, selection);
   if (extra_force != nullptr) s.f += *extra_force;
   s.kkt.Factorize(state.x, s.inputs, state.t);
   s.x_factored = state.x;

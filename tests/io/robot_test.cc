@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -19,6 +20,7 @@
 #include "io/shared_robots.h"
 #include "io/urdf_reference.h"
 #include "orthodyn/core/error.h"
+#include "orthodyn/core/joint_force_elements.h"
 #include "orthodyn/core/joint_space.h"
 #include "orthodyn/core/math.h"
 #include "orthodyn/core/model.h"
@@ -146,6 +148,61 @@ TEST(RobotDynamics, ForwardDynamicsLeavesTheSimulationAlone) {
   EXPECT_THROW(floating.ForwardDynamics(Eigen::VectorXd::Zero(12), Eigen::VectorXd::Zero(12),
                                         Eigen::VectorXd::Zero(12)),
                std::logic_error);
+}
+
+// Robot::ForwardDynamics takes the joint spring-dampers in joint space, τ −= k (q − q₀) + d v,
+// and evaluates the other compliant elements from the bodies: the same q̈ as forward dynamics with
+// every element evaluated from the bodies, on the z1 (URDF damping on every joint) with a spring
+// added on each joint and a point spring-damper between two links. Both solve the same system
+// with the same factor; they differ by the rounding of the efforts, about ε κ relative with κ the
+// conditioning of the z1's mass matrix (well below 1e3 in this pose): 1e-10 leaves room and still
+// catches a wrong sign or a missing element (each changes q̈ by 1e-2 or more).
+TEST(RobotDynamics, JointSpaceSpringsAndDampersMatchTheForcesOnTheBodies) {
+  ORTHODYN_REQUIRE_SHARED_ROBOTS();
+  ModelBuilder builder;
+  UrdfOptions options;
+  options.floating_base = false;
+  UrdfInfo info = AddUrdfFile(kRobots / "z1.urdf", Registry(), options, &builder);
+  builder.SetGravity(options.gravity);
+  for (size_t k = 0; k < info.joint_names.size(); ++k) {
+    const JointIndex j = *builder.FindJoint(info.joint_names[k]);
+    builder.AddForceElement(std::make_unique<JointSpringDamper>(
+        "spring " + info.joint_names[k], j, 20.0 + 5.0 * static_cast<double>(k), 0.3,
+        Eigen::VectorXd::Constant(1, 0.1 * static_cast<double>(k))));
+  }
+  const BodyIndex first(0), last(builder.num_bodies() - 1);
+  builder.AddForceElement(std::make_unique<PointSpringDamper>(
+      "tether", first, Vec3(0.05, 0.0, 0.0), last, Vec3(0.0, 0.02, 0.0), 150.0, 2.0, 0.1));
+  Robot robot(UrdfModel(std::move(builder).Build(), info));
+  const Model& model = robot.model();
+  ASSERT_GT(model.num_compliant_groups(), static_cast<int>(info.joint_names.size()));
+
+  const JointSpace space(model, JointSpaceOptions{true});
+  const UrdfJointMap map(info, model, space);
+  Workspace ws(model);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = robot.num_velocities();
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd q(n), v(n), tau(n);
+    for (int k = 0; k < n; ++k) {
+      q(k) = 0.5 * u(rng);
+      v(k) = 2.0 * u(rng);
+      tau(k) = u(rng);
+    }
+    State s(model);
+    space.SetState(map.ToSpacePositions(q), map.ToSpaceVelocities(v), &s);
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(model.num_coordinates());
+    space.AddEffort(s, map.ToSpaceEfforts(tau), f);
+    CalcForwardDynamics(model, s, &ws, &f);  // every element from the bodies
+    Eigen::VectorXd vdot_space;
+    space.GetVelocityDerivatives(s, ws.xddot, &vdot_space);
+    const Eigen::VectorXd expected = map.FromSpaceVelocities(vdot_space);
+    const Eigen::VectorXd qdd = robot.ForwardDynamics(q, v, tau);
+    EXPECT_LE((qdd - expected).cwiseAbs().maxCoeff(),
+              1e-10 * (1.0 + expected.cwiseAbs().maxCoeff()))
+        << "trial " << trial;
+  }
 }
 
 // Two seconds at h = 1 ms under gravity from a bent pose: every step ends on the manifold

@@ -68,6 +68,7 @@ class ORTHODYN_EXPORT JointSpringDamper final : public ForceElement {
   JointIndex joint() const { return joint_; }
   double stiffness() const { return stiffness_; }
   double damping() const { return damping_; }
+  const Eigen::VectorXd& rest_position() const { return rest_; }
   ForcePath path() const { return path_; }
 
  private:
