@@ -17,6 +17,7 @@ template <int M>
 inline bool InvertCholeskyFactor(double* D, int m, double* inverse_diagonal, int* failed_column,
                                  double* failed_pivot) {
   const int rows = M == Eigen::Dynamic ? m : M;
+#pragma GCC unroll 6
   for (int c = 0; c < rows; ++c) {
     double pivot = D[c + rows * c];
     for (int p = 0; p < c; ++p) pivot -= D[c + rows * p] * D[c + rows * p];
@@ -29,6 +30,7 @@ inline bool InvertCholeskyFactor(double* D, int m, double* inverse_diagonal, int
     // a square root and then a division (the pivots of a chain are one dependent sequence).
     const double inverse = std::sqrt(pivot) * (1.0 / pivot);
     inverse_diagonal[c] = inverse;
+#pragma GCC unroll 6
     for (int r = c + 1; r < rows; ++r) {
       double value = D[r + rows * c];
       for (int p = 0; p < c; ++p) value -= D[r + rows * p] * D[c + rows * p];
@@ -38,8 +40,10 @@ inline bool InvertCholeskyFactor(double* D, int m, double* inverse_diagonal, int
   // L⁻¹ column by column, top down: X_cc = 1 / L_cc, X_rc = −(Σ_{c ≤ p < r} L_rp X_pc) / L_rr.
   // Entry (r, c) is read as L before it is overwritten by X, and the columns right of c, still L,
   // are what it reads of row r; L's diagonal is only ever needed as its inverse.
+#pragma GCC unroll 6
   for (int c = 0; c < rows; ++c) {
     const double x_cc = inverse_diagonal[c];
+#pragma GCC unroll 6
     for (int r = c + 1; r < rows; ++r) {
       double sum = D[r + rows * c] * x_cc;
       for (int p = c + 1; p < r; ++p) sum += D[r + rows * p] * D[p + rows * c];
