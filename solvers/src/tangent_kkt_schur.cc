@@ -207,6 +207,16 @@ void TangentKktSolver::SolveSchurOnce(const Eigen::VectorXd& sigma, Eigen::Vecto
               nu_[static_cast<size_t>(b)].data(), mu_rhs_.data() + group.offset);
         });
   }
+  SolveWhitenedSchur(mu);
+  for (int b = 0; b < nb; ++b) {
+    const auto ib = static_cast<size_t>(b);
+    nu_[ib] = whitening_[ib].transpose() * nu_[ib];
+  }
+}
+
+// μ = D Ŝ⁻¹ D mu_rhs_ and ξ += Bᵀ μ per body into nu_ (which holds W ρ on entry), for the
+// right-hand side mu_rhs_ = σ − B W ρ that the caller formed.
+void TangentKktSolver::SolveWhitenedSchur(Eigen::VectorXd* mu) {
   mu_rhs_.array() *= scale_.array();
   CheckSolve(
       WithSchurFactor([&](auto& factor) { return factor.Solve(mu_rhs_.data(), mu->data()); }));
@@ -221,10 +231,6 @@ void TangentKktSolver::SolveSchurOnce(const Eigen::VectorXd& sigma, Eigen::Vecto
               B_j + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k, group.rows,
               mu->data() + group.offset, nu_[static_cast<size_t>(b)].data());
         });
-  }
-  for (int b = 0; b < nb; ++b) {
-    const auto ib = static_cast<size_t>(b);
-    nu_[ib] = whitening_[ib].transpose() * nu_[ib];
   }
 }
 

@@ -487,6 +487,11 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
   }
   const Model& model = *model_;
   const int nb = model.num_bodies();
+  // Without refinement (the common case) the Schur solve (SolveSchurOnce) is fused with the passes
+  // here: ρ is whitened where it is formed, σ − B W ρ is formed in the same pass over the joints
+  // as σ, and ν unwhitened where U is assembled. Two passes over the bodies and one over the
+  // joints fewer; at 10⁵ bodies each is a pass over memory.
+  const bool fused = !structure_->use_augmented && !refine_schur_ && structure_->num_rows > 0;
   // Per body: the orthonormality rows fix the normal part, G_orth [Q S | 0] = 2 S (entries k ≤ l);
   // ρ = Tᵀ (r − M · normal part) is what is left for the tangent equations.
   for (int b = 0; b < nb; ++b) {
@@ -503,27 +508,39 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
     normal.leftCols<3>().noalias() = Q * S;
     normal.col(3).setZero();
     const Mat34 Z = Eigen::Map<const Mat34>(r.data() + kBodyCoords * b) - normal * body.N();
-    nu_[static_cast<size_t>(b)] = ProjectOnTangent(Z, Q, R);
+    const Vec6 rho = ProjectOnTangent(Z, Q, R);
+    nu_[static_cast<size_t>(b)] = fused ? Vec6(whitening_[static_cast<size_t>(b)] * rho) : rho;
   }
 
   // Joint rows: A ν = σ = s − G · (normal part). The normal part moves R alone, so only G's
   // first nine columns (those of vec R) meet it.
   constexpr int kRotationCoords = 9;
-  sigma_ = s_joint.head(structure_->num_rows);
+  Eigen::VectorXd& sigma_out = fused ? mu_rhs_ : sigma_;
+  sigma_out = s_joint.head(structure_->num_rows);
   for (int j = 0; j < structure_->num_groups; ++j) {
     const GroupLayout& group = groups_[static_cast<size_t>(j)];
-    double* sigma = sigma_.data() + group.offset;
+    double* sigma = sigma_out.data() + group.offset;
     const double* G_j = G_[static_cast<size_t>(j)].data();
+    const double* B_j = A_[static_cast<size_t>(j)].data();
     internal::ForEachBodySlot(
         group.rows, slot_body_.data() + group.first_slot, group.num_slots,
         [&](auto fixed_rows, int k, int b) {
-          internal::SubtractBlockTimes<decltype(fixed_rows)::value, kRotationCoords>(
+          constexpr int kRows = decltype(fixed_rows)::value;
+          internal::SubtractBlockTimes<kRows, kRotationCoords>(
               G_j + static_cast<std::ptrdiff_t>(group.rows) * kBodyCoords * k, group.rows,
               normal_[static_cast<size_t>(b)].data(), sigma);
+          if (fused) {
+            internal::SubtractBlockTimes<kRows, kTangentDim>(
+                B_j + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k, group.rows,
+                nu_[static_cast<size_t>(b)].data(), sigma);
+          }
         });
   }
 
-  if (structure_->use_augmented) {
+  if (fused) {
+    SolveWhitenedSchur(mu);
+    last_refinement_steps_ = 0;
+  } else if (structure_->use_augmented) {
     SolveAugmented(mu);
   } else if (!SolveSchur(mu)) {
     bool factored = false;
@@ -542,6 +559,9 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
 
   for (int b = 0; b < nb; ++b) {
     const Mat3& R = R_[static_cast<size_t>(b)];
+    if (fused)
+      nu_[static_cast<size_t>(b)] =
+          whitening_[static_cast<size_t>(b)].transpose() * nu_[static_cast<size_t>(b)];
     const Vec6& nu = nu_[static_cast<size_t>(b)];
     Eigen::Map<Mat34> U(u->data() + kBodyCoords * b);
     U = normal_[static_cast<size_t>(b)];

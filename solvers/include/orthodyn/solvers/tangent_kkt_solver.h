@@ -320,6 +320,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// (a correction above kPassageCorrection of it) and a passage solver exists to take it.
   bool SolveSchur(Eigen::VectorXd* mu);
   void SolveSchurOnce(const Eigen::VectorXd& sigma, Eigen::VectorXd* mu);
+  /// The part of SolveSchurOnce after its right-hand side mu_rhs_ = σ − B W ρ is formed.
+  void SolveWhitenedSchur(Eigen::VectorXd* mu);
   void SchurResidual(const Eigen::VectorXd& mu);
   // tangent_kkt_augmented.cc
   void EquilibrateAugmented();
