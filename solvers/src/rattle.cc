@@ -112,13 +112,12 @@ void Rattle::FactorAt(const State& state, double h) {
   }
 }
 
-void Rattle::ReadCompliantRows(const State& state) {
+void Rattle::ReadCompliantPositions(const State& state) {
   internal::SolverScratch& s = ws_.scratch();
   const int first = model().num_joints();
   s.inputs.Bind(state.x, nullptr, state.t, &state.reference_positions);
   CalcRowGroupResiduals(model(), s.inputs, first, first + n_c_groups_, s.phi_joint);
   g_start_ = s.phi_joint.tail(num_compliant_rows_);
-  s.kkt.MultiplyCompliantJacobian(state.xdot, gdot_start_);  // the factor is at state.x
 }
 
 void Rattle::RestoreStart(State* state) {
@@ -159,7 +158,10 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   const bool moved = state->x != ws.x_factored;
   // A start that cannot be factored is the caller's state: no smaller step helps, so it throws.
   if (moved || (n_c > 0 && h != compliance_h_)) FactorAt(*state, h);
-  if (n_c > 0 && moved) ReadCompliantRows(*state);
+  if (n_c > 0 && moved) {
+    ws.kkt.MultiplyCompliantJacobian(state->xdot, gdot_start_);  // the factor is at state->x
+    ReadCompliantPositions(*state);
+  }
 
   const double t = state->t;
   // Round-off floors of the joint rows (RattleOptions): ε (|G_i| |x| + max(1, max |x|)) with G
@@ -384,8 +386,12 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   ws.kkt.MultiplyJointJacobian(state->xdot, ws.phi_joint);
   const double velocity_residual =
       std::max(MaxAbs(ws.phi_joint.head(n_j)), OrthonormalityVelocityResidual(*state));
-  // The next step starts from g read from the bodies at x_{n+1} (the factor is there).
-  if (n_c > 0) ReadCompliantRows(*state);
+  // The next step starts from g read from the bodies at x_{n+1}, and from ġ = G ẋ there, the
+  // compliant rows' part of the product just formed (the factor is at x_{n+1}).
+  if (n_c > 0) {
+    gdot_start_ = ws.phi_joint.tail(n_c);
+    ReadCompliantPositions(*state);
+  }
   RecordStep(*state, residual, velocity_residual, options_.track_energy);
   return true;
 }

@@ -114,8 +114,8 @@ void MultiplyJointBlocks(const std::vector<Layout>& groups, const std::vector<in
               for (int r = 0; r < m; ++r) out_j[r] += term(column[r], v_b[c]);
             }
           } else {
-            // Even and odd columns summed apart: a row of one or a few
-            // entries is otherwise one chain of twelve dependent adds.
+            // Even and odd columns summed apart: a row of one or a few entries is otherwise one
+            // chain of twelve dependent adds.
             double even[kRows], odd[kRows];
             for (int r = 0; r < kRows; ++r) {
               even[r] = out_j[r];
@@ -559,10 +559,8 @@ void TangentKktSolver::Solve(const Eigen::VectorXd& r, const Eigen::VectorXd& s_
 
   for (int b = 0; b < nb; ++b) {
     const Mat3& R = R_[static_cast<size_t>(b)];
-    if (fused)
-      nu_[static_cast<size_t>(b)] =
-          whitening_[static_cast<size_t>(b)].transpose() * nu_[static_cast<size_t>(b)];
-    const Vec6& nu = nu_[static_cast<size_t>(b)];
+    Vec6& nu = nu_[static_cast<size_t>(b)];
+    if (fused) nu = whitening_[static_cast<size_t>(b)].transpose() * nu;
     Eigen::Map<Mat34> U(u->data() + kBodyCoords * b);
     U = normal_[static_cast<size_t>(b)];
     U.leftCols<3>().noalias() += Q_[static_cast<size_t>(b)] * Skew(nu.head<3>());

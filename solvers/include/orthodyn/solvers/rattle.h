@@ -116,9 +116,8 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   bool TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
                StepFailure* failure) override;
   void FactorAt(const State& state, double h);
-  /// The compliant rows' g and ġ at the state, into g_start_ and gdot_start_ (the factor must
-  /// be at state.x).
-  void ReadCompliantRows(const State& state);
+  /// The compliant rows' g at the state, into g_start_ (ġ, from the factor, is the caller's).
+  void ReadCompliantPositions(const State& state);
   /// Leaves the state as the step found it after a failure past the drift.
   void RestoreStart(State* state);
   std::string ElementOfResidualRow(int row) const;
