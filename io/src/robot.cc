@@ -93,8 +93,9 @@ struct Robot::Impl {
     SetUpQueries();
   }
 
-  // The compliant elements (URDF <dynamics>, the scene's joint spring-dampers) as forces for
-  // forward dynamics from (q, v): a spring-damper on a tree joint's coordinates is
+  // The compliant elements (the URDF's <dynamics damping>, spring-dampers a caller added to the
+  // model) as forces for forward dynamics from (q, v): a spring-damper on a tree joint's
+  // coordinates is
   // τ = −k (q − q₀) − d v in joint space, where q and v are given, added to the efforts instead
   // of being evaluated from the bodies (its velocity map and the joint's coordinates again, per
   // element); the other compliant elements are evaluated as they are.
