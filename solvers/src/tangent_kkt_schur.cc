@@ -20,6 +20,19 @@ namespace {
 template <int MR, int MC>
 void ScatterBlockProduct(const double* b_r, const double* b_c, bool diagonal, const int* col_start,
                          int row_step, double* values) {
+  if constexpr (MR == MC) {
+    if (diagonal) {  // B_r B_rᵀ: only its lower part, 15 of 25 entries for a revolute
+      for (int ci = 0; ci < MC; ++ci) {
+        double* out = values + col_start[ci];
+        for (int ri = ci; ri < MR; ++ri) {
+          double sum = 0.0;
+          for (int k = 0; k < kTangentDim; ++k) sum += b_r[ri + MR * k] * b_c[ci + MC * k];
+          out[row_step * ri] += sum;
+        }
+      }
+      return;
+    }
+  }
   const Eigen::Map<const Eigen::Matrix<double, MR, kTangentDim>> B_r(b_r);
   const Eigen::Map<const Eigen::Matrix<double, MC, kTangentDim>> B_c(b_c);
   const Eigen::Matrix<double, MR, MC> product = B_r.lazyProduct(B_c.transpose());
