@@ -15,8 +15,8 @@ namespace orthodyn {
 namespace {
 
 // values[col_start[c] + row_step r] += (B_r B_cᵀ)(r, c) for one coupling block: B_r and B_c are
-// the two joints' whitened m × 6 column blocks of the shared body (column-major, contiguous). Only
-// the lower part of a diagonal block is stored.
+// the two joints' whitened m × 6 column blocks of the shared body (column-major, contiguous). A
+// diagonal block (one joint with itself, so MR = MC) is formed and stored on its lower part only.
 template <int MR, int MC>
 void ScatterBlockProduct(const double* b_r, const double* b_c, bool diagonal, const int* col_start,
                          int row_step, double* values) {
@@ -38,7 +38,7 @@ void ScatterBlockProduct(const double* b_r, const double* b_c, bool diagonal, co
   const Eigen::Matrix<double, MR, MC> product = B_r.lazyProduct(B_c.transpose());
   for (int ci = 0; ci < MC; ++ci) {
     double* out = values + col_start[ci];
-    for (int ri = diagonal ? ci : 0; ri < MR; ++ri) out[row_step * ri] += product(ri, ci);
+    for (int ri = 0; ri < MR; ++ri) out[row_step * ri] += product(ri, ci);
   }
 }
 
@@ -201,26 +201,21 @@ void TangentKktSolver::SolveSchurOnce(const Eigen::VectorXd& sigma, Eigen::Vecto
     const auto ib = static_cast<size_t>(b);
     nu_[ib] = whitening_[ib] * nu_[ib];  // aliasing: Eigen evaluates into a temporary
   }
-  if (structure_->num_rows == 0) {
-    for (int b = 0; b < nb; ++b) {
-      const auto ib = static_cast<size_t>(b);
-      nu_[ib] = whitening_[ib].transpose() * nu_[ib];
+  if (structure_->num_rows > 0) {  // without joint rows ν = Wᵀ W ρ = M₆⁻¹ ρ
+    mu_rhs_ = sigma;
+    for (int j = 0; j < structure_->num_groups; ++j) {
+      const GroupLayout& group = groups_[static_cast<size_t>(j)];
+      const double* B_j = A_[static_cast<size_t>(j)].data();
+      internal::ForEachBodySlot(
+          group.rows, slot_body_.data() + group.first_slot, group.num_slots,
+          [&](auto fixed_rows, int k, int b) {
+            internal::SubtractBlockTimes<decltype(fixed_rows)::value, kTangentDim>(
+                B_j + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k, group.rows,
+                nu_[static_cast<size_t>(b)].data(), mu_rhs_.data() + group.offset);
+          });
     }
-    return;
+    SolveWhitenedSchur(mu);
   }
-  mu_rhs_ = sigma;
-  for (int j = 0; j < structure_->num_groups; ++j) {
-    const GroupLayout& group = groups_[static_cast<size_t>(j)];
-    const double* A_j = A_[static_cast<size_t>(j)].data();
-    internal::ForEachBodySlot(
-        group.rows, slot_body_.data() + group.first_slot, group.num_slots,
-        [&](auto fixed_rows, int k, int b) {
-          internal::SubtractBlockTimes<decltype(fixed_rows)::value, kTangentDim>(
-              A_j + static_cast<std::ptrdiff_t>(group.rows) * kTangentDim * k, group.rows,
-              nu_[static_cast<size_t>(b)].data(), mu_rhs_.data() + group.offset);
-        });
-  }
-  SolveWhitenedSchur(mu);
   for (int b = 0; b < nb; ++b) {
     const auto ib = static_cast<size_t>(b);
     nu_[ib] = whitening_[ib].transpose() * nu_[ib];
