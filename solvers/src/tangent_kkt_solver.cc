@@ -66,9 +66,14 @@ Vec6 ProjectOnTangent(const Mat34& Z, const Mat3& Q, const Mat3& R) {
 // (RᵀQ = I exactly). At RᵀR = I this is Body::tangent_inertia(); using that constant instead makes
 // the energy of a free body drift by about 1e-15 per step, a bias of the mass of order |RᵀR − I|.
 Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
-  Mat6 M6 = body.tangent_inertia();
+  // Read from N alone (m, m c, K0; body.h keeps it at the object's start), not from the 288-byte
+  // constant tangent_inertia(): at 10⁵ bodies copying that was a cache miss per line.
+  const Mat4& N = body.N();
+  const auto K0 = N.topLeftCorner<3, 3>();
+  const double m = N(3, 3);
+  const Mat3 m_j_c = Skew(N.topRightCorner<3, 1>());
+  Mat6 M6;
   const Mat3 D = Q.transpose() * Q;
-  const Mat3& K0 = body.K0();
   // tr(j(e_i) K0 j(e_k)ᵀ D) = Σ ε_iab ε_kdc D_ad K0_bc: with (i1, i2) and (k1, k2) the cyclic
   // successors of i and k, four products per entry (at D = I, δ_ik tr K0 − K0_ik).
   for (int i = 0; i < 3; ++i) {
@@ -81,7 +86,9 @@ Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
       M6(k, i) = value;
     }
   }
-  M6.bottomRightCorner<3, 3>() = body.mass() * (R.transpose() * R);
+  M6.topRightCorner<3, 3>() = m_j_c;
+  M6.bottomLeftCorner<3, 3>() = -m_j_c;
+  M6.bottomRightCorner<3, 3>() = m * (R.transpose() * R);
   if (body.turns_freely()) M6.topLeftCorner<3, 3>() = body.tangent_inertia().topLeftCorner<3, 3>();
   return M6;
 }

@@ -103,16 +103,19 @@ class ORTHODYN_EXPORT Body {
   /// Makes a particle turns_freely().
   void LetTurnFreely();
 
+  // N and the flags first: they hold everything a step reads of a body (m, m c, K0), so that at
+  // 10⁵ bodies those reads are two or three cache lines per body, not lines scattered over the
+  // whole object.
+  Mat4 N_;
+  bool turns_freely_ = false;
+  bool tangent_definite_ = false;
+  bool particle_ = false;
   std::string name_;
   double mass_;
   Vec3 com_;
   Mat3 J_G_, J_A_, K0_;
-  Mat4 N_;
   Mat6 M6_;
   Vec3 principal_moments_;
-  bool tangent_definite_ = false;
-  bool particle_ = false;
-  bool turns_freely_ = false;
   std::vector<std::string> warnings_;
 };
 
