@@ -38,26 +38,37 @@ void BM_RobotStep(benchmark::State& bench, const RobotCase& c) {
   robot.SetState(q, v);
   tau.setZero();
   // Restart every 1000 steps (1 s of motion), so that a long benchmark run measures the same
-  // kind of motion, not a robot that has swung for minutes.
+  // kind of motion, not a robot that has swung for minutes. A restart clears the integrator's
+  // statistics, so the counters sum them over the windows: the last window alone is a partial
+  // one, whose Newton count depends on how far into the motion the run happened to stop.
   int steps = 0;
+  IntegratorStats total;
+  const auto add_window = [&] {
+    const IntegratorStats& window = robot.stats();
+    total.steps += window.steps;
+    total.rejected_steps += window.rejected_steps;
+    total.newton_iterations += window.newton_iterations;
+    total.numeric_factorizations += window.numeric_factorizations;
+  };
   for (auto _ : bench) {
     robot.Step(1e-3, tau);
     if (++steps == 1000) {
       bench.PauseTiming();
+      add_window();
       robot.SetState(q, v);
       steps = 0;
       bench.ResumeTiming();
     }
   }
+  add_window();
   Describe(robot, bench);
-  const IntegratorStats& stats = robot.stats();
-  bench.counters["rejected_steps"] = static_cast<double>(stats.rejected_steps);
+  bench.counters["rejected_steps"] = static_cast<double>(total.rejected_steps);
   // what a step costs in the solver's units: its Newton iterations (one solve each, after the
   // first) and factorizations (substeps of stiff elements show here)
-  const double steps_taken = std::max<double>(1.0, static_cast<double>(stats.steps));
-  bench.counters["newton_per_step"] = static_cast<double>(stats.newton_iterations) / steps_taken;
+  const double steps_taken = std::max<double>(1.0, static_cast<double>(total.steps));
+  bench.counters["newton_per_step"] = static_cast<double>(total.newton_iterations) / steps_taken;
   bench.counters["factorizations_per_step"] =
-      static_cast<double>(stats.numeric_factorizations) / steps_taken;
+      static_cast<double>(total.numeric_factorizations) / steps_taken;
 }
 
 const bool registered = [] {
