@@ -109,27 +109,34 @@ Body::Body(std::string name, double mass, const Vec3& com, const Mat3& inertia_G
     : name_(std::move(name)), mass_(mass), com_(com) {
   Validate(inertia_G);
   J_G_ = 0.5 * (inertia_G + inertia_G.transpose());
-  const double m = mass_;
-  const Vec3& c = com_;
-  J_A_ = J_G_ + m * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
-  K0_ = 0.5 * J_A_.trace() * Mat3::Identity() - J_A_;
+  const Mat3 J_A = inertia_A();
   N_.setZero();
-  N_.topLeftCorner<3, 3>() = K0_;
-  N_.topRightCorner<3, 1>() = m * c;
-  N_.bottomLeftCorner<1, 3>() = m * c.transpose();
-  N_(3, 3) = m;
-  M6_.topLeftCorner<3, 3>() = J_A_;
-  M6_.topRightCorner<3, 3>() = m * Skew(c);
-  M6_.bottomLeftCorner<3, 3>() = -m * Skew(c);
-  M6_.bottomRightCorner<3, 3>() = m * Mat3::Identity();
-  if (tangent_definite_) tangent_definite_ = Eigen::LLT<Mat6>(M6_).info() == Eigen::Success;
+  N_.topLeftCorner<3, 3>() = 0.5 * J_A.trace() * Mat3::Identity() - J_A;
+  N_.topRightCorner<3, 1>() = mass_ * com_;
+  N_.bottomLeftCorner<1, 3>() = mass_ * com_.transpose();
+  N_(3, 3) = mass_;
+  if (tangent_definite_) {
+    tangent_definite_ = Eigen::LLT<Mat6>(tangent_inertia()).info() == Eigen::Success;
+  }
+}
+
+Mat3 Body::inertia_A() const {
+  return J_G_ + mass_ * (com_.squaredNorm() * Mat3::Identity() - com_ * com_.transpose());
+}
+
+Mat6 Body::tangent_inertia() const {
+  Mat6 M6;
+  // A particle turning freely: rows meet it only at its centre, so this block never enters the
+  // Schur complement or a force; the mass keeps M₆ scaled like its translational block.
+  M6.topLeftCorner<3, 3>() = turns_freely_ ? Mat3(mass_ * Mat3::Identity()) : inertia_A();
+  M6.topRightCorner<3, 3>() = mass_ * Skew(com_);
+  M6.bottomLeftCorner<3, 3>() = -mass_ * Skew(com_);
+  M6.bottomRightCorner<3, 3>() = mass_ * Mat3::Identity();
+  return M6;
 }
 
 void Body::LetTurnFreely() {
   ORTHODYN_DEMAND(particle_);
-  // Rows meet the particle only at its centre, so this block never enters the Schur complement
-  // or a force; the mass keeps M₆ scaled like its translational block.
-  M6_.topLeftCorner<3, 3>() = mass_ * Mat3::Identity();
   tangent_definite_ = true;
   turns_freely_ = true;
 }

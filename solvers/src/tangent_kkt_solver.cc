@@ -66,8 +66,8 @@ Vec6 ProjectOnTangent(const Mat34& Z, const Mat3& Q, const Mat3& R) {
 // (RᵀQ = I exactly). At RᵀR = I this is Body::tangent_inertia(); using that constant instead makes
 // the energy of a free body drift by about 1e-15 per step, a bias of the mass of order |RᵀR − I|.
 Mat6 TangentInertiaAt(const Body& body, const Mat3& Q, const Mat3& R) {
-  // Read from N alone (m, m c, K0; body.h keeps it at the object's start), not from the 288-byte
-  // constant tangent_inertia(): at 10⁵ bodies copying that was a cache miss per line.
+  // Read from N alone (m, m c, K0; body.h keeps it at the object's start): at 10⁵ bodies each
+  // further line of the body read is a cache miss.
   const Mat4& N = body.N();
   const auto K0 = N.topLeftCorner<3, 3>();
   const double m = N(3, 3);

@@ -73,14 +73,14 @@ class ORTHODYN_EXPORT Body {
   /// Inertia about the centre of mass, body axes.
   const Mat3& inertia_G() const { return J_G_; }
   /// Inertia about the body frame origin A, body axes.
-  const Mat3& inertia_A() const { return J_A_; }
+  Mat3 inertia_A() const;
   /// K0 = ½ tr(J_A) I − J_A = ∫ b0 b0ᵀ dm.
-  const Mat3& K0() const { return K0_; }
+  Mat3 K0() const { return N_.topLeftCorner<3, 3>(); }
   /// The 4×4 pseudo-inertia N; the mass matrix of vec(X) is N ⊗ I₃.
   const Mat4& N() const { return N_; }
   /// The inertia on the tangent space (ω, v), Ẋ = [R j(ω) | R v]: [J_A, m j(c); −m j(c), m I].
   /// Positive definite exactly when m > 0 and J_G ≻ 0, whatever the triangle inequalities say.
-  const Mat6& tangent_inertia() const { return M6_; }
+  Mat6 tangent_inertia() const;
   /// Principal moments of J_G, ascending.
   const Vec3& principal_moments() const { return principal_moments_; }
   /// True when the tangent inertia is positive definite (no zero principal moment).
@@ -113,8 +113,7 @@ class ORTHODYN_EXPORT Body {
   std::string name_;
   double mass_;
   Vec3 com_;
-  Mat3 J_G_, J_A_, K0_;
-  Mat6 M6_;
+  Mat3 J_G_;  // J_A, K0 and the tangent inertia follow from it, m and c (formed when asked)
   Vec3 principal_moments_;
   std::vector<std::string> warnings_;
 };
