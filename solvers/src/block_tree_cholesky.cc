@@ -81,7 +81,8 @@ void MultiplyTransposedInPlace(const double* X, int m, double* y, double* scratc
 bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
                                 const std::vector<int>& row_index,
                                 const std::vector<int>& row_group,
-                                const std::vector<int>& group_class) {
+                                const std::vector<int>& group_class,
+                                std::vector<int>* storage_index) {
   ORTHODYN_DEMAND(static_cast<int>(col_ptr.size()) == n + 1);
   ORTHODYN_DEMAND(static_cast<int>(row_group.size()) == n);
   int num_groups = 0;
@@ -257,7 +258,7 @@ bool BlockTreeCholesky::Analyze(int n, const std::vector<int>& col_ptr,
   updates_ = std::move(updates);
   blocks_ = std::move(blocks);
   storage_.assign(static_cast<size_t>(storage), 0.0);
-  a_to_storage_ = std::move(a_to_storage);
+  *storage_index = std::move(a_to_storage);
   bool renumbered = false;
   for (int r = 0; r < n; ++r)
     renumbered = renumbered || position_of_row[static_cast<size_t>(r)] != r;

@@ -158,13 +158,18 @@ std::shared_ptr<const KktStructure> MakeKktStructure(const Model& model, Reduced
     for (const auto& [j1, k1] : s->body_joints[b]) {
       for (const auto& [j2, k2] : s->body_joints[b]) {
         if (j1 < j2) continue;
-        KktStructure::Coupling c{j1, j2, k1, k2, static_cast<int>(b), {}};
         const int m_c = model.row_group(j2).num_rows();
-        for (int ci = 0; ci < m_c; ++ci) c.col_start.push_back(column_start(j1, j2, ci));
-        s->couplings.push_back(std::move(c));
+        s->couplings.push_back(
+            {j1, j2, k1, k2, static_cast<int>(b), static_cast<int>(s->col_starts.size()), m_c});
+        for (int ci = 0; ci < m_c; ++ci) s->col_starts.push_back(column_start(j1, j2, ci));
       }
     }
   }
+  // The structure lives as long as the Model's Workspaces: keep no growth slack.
+  for (std::vector<int>* v : {&s->col_ptr, &s->row_index, &s->row_joint, &s->col_starts}) {
+    v->shrink_to_fit();
+  }
+  s->couplings.shrink_to_fit();
   if (s->use_augmented) MakeAugmentedPattern(model, s.get());
   return s;
 }

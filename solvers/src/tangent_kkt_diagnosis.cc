@@ -112,7 +112,7 @@ void TangentKktSolver::ThrowSingular(const FactorStatus& status, double t) {
     const double* values = cholmod_.values();
     if (!augmented) {
       schur_values.resize(static_cast<size_t>(SchurNonzeros()));
-      FillSchur(MakeSchurPlacement(false), schur_values.data(), SchurNonzeros());
+      FillSchur(MakeSchurPlacement(nullptr), schur_values.data(), SchurNonzeros());
       values = schur_values.data();
     }
     for (int c = 0; c < n; ++c) {

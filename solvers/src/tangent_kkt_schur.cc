@@ -69,24 +69,30 @@ FactorStatus TangentKktSolver::FillSchur() {
   }
 }
 
-TangentKktSolver::SchurPlacement TangentKktSolver::MakeSchurPlacement(bool block_storage) const {
+TangentKktSolver::SchurPlacement TangentKktSolver::MakeSchurPlacement(
+    const std::vector<int>* storage_index) const {
   SchurPlacement p;
-  p.block_storage = block_storage;
+  p.block_storage = storage_index != nullptr;
   auto place = [&](int value_index) {
-    return block_storage ? block_tree_.StorageIndex(value_index) : value_index;
+    return storage_index != nullptr ? (*storage_index)[static_cast<size_t>(value_index)]
+                                    : value_index;
   };
+  p.row_step.reserve(structure_->couplings.size());
+  p.col_start.reserve(structure_->col_starts.size());
+  p.diagonal.reserve(static_cast<size_t>(structure_->num_rows));
   for (const KktStructure::Coupling& c : structure_->couplings) {
     const int m_r = groups_[static_cast<size_t>(c.row_joint)].rows;
-    const int m_c = static_cast<int>(c.col_start.size());
+    const int m_c = c.cols;
+    const int* col_start = structure_->ColStart(c);
     // Rows one apart in the pattern's column are one apart in storage too, or a block column
     // apart (a block stored as its transpose).
-    const int front = c.col_start.front();
+    const int front = col_start[0];
     const int row_step = m_r > 1 ? place(front + 1) - place(front) : 1;
     p.row_step.push_back(row_step);
     for (int ci = 0; ci < m_c; ++ci) {
       // a diagonal block has entries from its diagonal down only
       const int first_row = c.diagonal() ? ci : 0;
-      const int start = c.col_start[static_cast<size_t>(ci)];
+      const int start = col_start[ci];
       const int base = place(start + first_row) - row_step * first_row;
       for (int ri = first_row; ri < m_r; ++ri)
         ORTHODYN_DEMAND(place(start + ri) == base + row_step * ri);

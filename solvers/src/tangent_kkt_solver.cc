@@ -215,10 +215,11 @@ TangentKktSolver::TangentKktSolver(const Model& model,
     cholmod_.Analyze(p.size, p.col_ptr, p.row_index);
   } else if (structure_->num_rows > 0) {
     scale_.setOnes(structure_->num_rows);
+    std::vector<int> storage_index;  // the block tree's, for the placement alone
     if ((factorization == SchurFactorization::kAuto ||
          factorization == SchurFactorization::kBlockTree) &&
         block_tree_.Analyze(structure_->num_rows, structure_->col_ptr, structure_->row_index,
-                            structure_->row_joint, GroupsByBodies())) {
+                            structure_->row_joint, GroupsByBodies(), &storage_index)) {
       schur_factorization_ = SchurFactorization::kBlockTree;
     } else {
       const CholmodSolver::Ordering ordering =
@@ -240,7 +241,8 @@ TangentKktSolver::TangentKktSolver(const Model& model,
                          ordering);
       }
     }
-    schur_placement_ = MakeSchurPlacement(schur_factorization_ == SchurFactorization::kBlockTree);
+    schur_placement_ = MakeSchurPlacement(
+        schur_factorization_ == SchurFactorization::kBlockTree ? &storage_index : nullptr);
     rho_.assign(static_cast<size_t>(nb), Vec6::Zero());
     nu_solution_ = rho_;
     nu_residual_ = rho_;

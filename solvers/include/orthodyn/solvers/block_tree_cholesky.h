@@ -28,17 +28,16 @@ class ORTHODYN_EXPORT BlockTreeCholesky {
   /// row_group[r] (each group's rows contiguous). Groups g of one group_class[g] (empty: every
   /// group its own) with the same neighbours are factored as one block. False, keeping nothing,
   /// when the groups have no elimination order without fill (a closed loop) or a group's rows
-  /// are not contiguous.
+  /// are not contiguous. Entry k of the pattern (in the order of row_index) lives at
+  /// storage()[(*storage_index)[k]]: the caller places its values once and keeps what it needs
+  /// (at 10⁵ bodies the map is 160 bytes per body that no factorization reads).
   bool Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index,
-               const std::vector<int>& row_group, const std::vector<int>& group_class = {});
-  /// The blocks, column-major, each block's upper part zero where it is a diagonal block; entry
-  /// k of the analysed pattern (in the order of row_index) lives at StorageIndex(k). The caller
-  /// zeroes and fills them before each Factorize(), which overwrites them with the factor.
+               const std::vector<int>& row_group, const std::vector<int>& group_class,
+               std::vector<int>* storage_index);
+  /// The blocks, column-major, each block's upper part zero where it is a diagonal block. The
+  /// caller zeroes and fills them before each Factorize(), which overwrites them with the factor.
   double* storage() { return storage_.data(); }
   int storage_size() const { return static_cast<int>(storage_.size()); }
-  int StorageIndex(int value_index) const {
-    return a_to_storage_[static_cast<size_t>(value_index)];
-  }
   /// storage (r, c) *= scale[r] scale[c] over every stored entry: the symmetric equilibration.
   void ScaleSymmetric(const double* scale_by_row);
   FactorStatus Factorize();
@@ -75,7 +74,6 @@ class ORTHODYN_EXPORT BlockTreeCholesky {
   std::vector<Update> updates_;
   std::vector<Block> blocks_;
   std::vector<double> storage_;  // every block, column-major
-  std::vector<int> a_to_storage_;
   // Where groups are merged, each row's position in the factor's numbering and back (empty when
   // every row keeps its number).
   std::vector<int> position_of_row_, row_at_position_;

@@ -24,10 +24,13 @@ struct ORTHODYN_EXPORT KktStructure {
     int row_joint, col_joint;  ///< row_joint ≥ col_joint
     int row_slot, col_slot;    ///< position of the shared body in each joint's body list
     int body;                  ///< the shared body
-    /// value index of entry (r, c) of the block is col_start[c] + r (lower part only if diagonal)
-    std::vector<int> col_start;
+    /// the block's columns: col_start(c)[k] for k < cols (KktStructure::ColStart)
+    int first_col_start, cols;
     bool diagonal() const { return row_joint == col_joint; }
   };
+  /// Value index of entry (r, c) of coupling `c`'s block: ColStart(c)[c] + r (lower part only if
+  /// diagonal). One array for all couplings: a vector per coupling cost more than its entries.
+  const int* ColStart(const Coupling& c) const { return col_starts.data() + c.first_col_start; }
 
   /// The quasi-definite reduced system K = [M₆ + w AᵀA, Aᵀ; A, −δ I] over the tangent velocities
   /// (6 per body) and then the joint rows, for scenes in which some body's tangent inertia is
@@ -65,7 +68,8 @@ struct ORTHODYN_EXPORT KktStructure {
   std::vector<int> col_ptr;  ///< CSC, lower triangle, rows sorted
   std::vector<int> row_index;
   std::vector<Coupling> couplings;
-  std::vector<int> row_joint;  ///< row group that owns each row
+  std::vector<int> col_starts;  ///< every coupling's column starts, coupling after coupling
+  std::vector<int> row_joint;   ///< row group that owns each row
   /// For each body, the (joint, slot) pairs that touch it.
   std::vector<std::vector<std::pair<int, int>>> body_joints;
 };

@@ -311,7 +311,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   int SchurSize() const {
     return WithSchurFactor([](const auto& factor) { return factor.size(); });
   }
-  SchurPlacement MakeSchurPlacement(bool block_storage) const;
+  /// storage_index: the block tree's (BlockTreeCholesky::Analyze), or null for a value array.
+  SchurPlacement MakeSchurPlacement(const std::vector<int>* storage_index) const;
   int SchurNonzeros() const { return static_cast<int>(structure_->row_index.size()); }
   /// Ŝ into the factor in use.
   FactorStatus FillSchur();
