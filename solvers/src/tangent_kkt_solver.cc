@@ -167,7 +167,6 @@ TangentKktSolver::TangentKktSolver(const Model& model,
   }
   normal_.assign(static_cast<size_t>(nb), Mat34::Zero());
   nu_.assign(static_cast<size_t>(nb), Vec6::Zero());
-  residual_.assign(static_cast<size_t>(nb), Mat34::Zero());
   size_t entries = 0, slots = 0;  // of G (m × 12 k per joint; A is half of it)
   int largest_group = 0;
   for (int j = 0; j < structure_->num_groups; ++j) {
@@ -582,27 +581,32 @@ void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::Vect
   const Model& model = *model_;
   const int nb = model.num_bodies();
   Lambda->resize(static_cast<size_t>(nb));
-  std::vector<Mat34>& residual = residual_;
+  // The residual M u − r − Gᵀ μ, formed in Lambda itself: only its R columns carry Λ.
+  std::vector<Mat3>& residual = *Lambda;
   for (int b = 0; b < nb; ++b) {
-    residual[static_cast<size_t>(b)] =
-        Eigen::Map<const Mat34>(u.data() + kBodyCoords * b) * model.body(BodyIndex(b)).N() -
-        Eigen::Map<const Mat34>(r.data() + kBodyCoords * b);
+    residual[static_cast<size_t>(b)].noalias() =
+        Eigen::Map<const Mat34>(u.data() + kBodyCoords * b) *
+            model.body(BodyIndex(b)).N().leftCols<3>() -
+        Eigen::Map<const Mat34>(r.data() + kBodyCoords * b).leftCols<3>();
   }
+  constexpr int kRotationCoords = 9;
   for (int j = 0; j < structure_->num_groups; ++j) {
     const Joint& joint = model.row_group(j);
     const auto mu_j = mu.segment(model.row_group_offset(j), joint.num_rows());
     for (int k = 0; k < joint.num_bodies(); ++k) {
       const BodyIndex b = joint.bodies()[static_cast<size_t>(k)];
       if (b == kWorld) continue;
-      const Vec12 force =
-          G_[static_cast<size_t>(j)].middleCols<kBodyCoords>(kBodyCoords * k).transpose() * mu_j;
-      residual[static_cast<size_t>(b.value())] -= Eigen::Map<const Mat34>(force.data());
+      const Eigen::Matrix<double, kRotationCoords, 1> force =
+          G_[static_cast<size_t>(j)].middleCols<kRotationCoords>(kBodyCoords * k).transpose() *
+          mu_j;
+      residual[static_cast<size_t>(b.value())] -= Eigen::Map<const Mat3>(force.data());
     }
   }
   for (int b = 0; b < nb; ++b) {
     // The orthonormality forces are exactly vec([R̄ Λ | 0]), and R̄⁻¹ = Qᵀ.
-    (*Lambda)[static_cast<size_t>(b)] =
-        Q_[static_cast<size_t>(b)].transpose() * residual[static_cast<size_t>(b)].leftCols<3>();
+    const Mat3 orthonormality_force = residual[static_cast<size_t>(b)];
+    (*Lambda)[static_cast<size_t>(b)].noalias() =
+        Q_[static_cast<size_t>(b)].transpose() * orthonormality_force;
   }
 }
 

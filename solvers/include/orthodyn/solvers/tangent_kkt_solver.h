@@ -204,11 +204,10 @@ class ORTHODYN_EXPORT TangentKktSolver {
   // Per joint, m × 6 nb: G T on the augmented path; on the Schur path G T Wᵀ per body block
   // (S = A Aᵀ then), A itself formed again where needed (TangentJacobianOfSlot).
   JointBlocks A_;
-  std::vector<double> tangent_block_;    // one body block of G T, the largest group's
-  std::vector<Mat34> normal_;            // per body: the normal part [R S | 0]
-  std::vector<Vec6> nu_;                 // per body: tangent velocity
-  mutable std::vector<Mat34> residual_;  // per body: M u − r − Gᵀμ, for RecoverLambda
-  Eigen::VectorXd sigma_, mu_rhs_;       // joint rows
+  std::vector<double> tangent_block_;  // one body block of G T, the largest group's
+  std::vector<Mat34> normal_;          // per body: the normal part [R S | 0]
+  std::vector<Vec6> nu_;               // per body: tangent velocity
+  Eigen::VectorXd sigma_, mu_rhs_;     // joint rows
   double compliant_h_ = 0.0;  // compliant rows: the step they are formed for (0: D set directly),
   Eigen::VectorXd compliant_k_, compliant_d_;      // their k and d,
   Eigen::VectorXd compliant_weight_, compliance_;  // and a and D at the last Factorize
