@@ -24,13 +24,16 @@ struct ORTHODYN_EXPORT KktStructure {
     int row_joint, col_joint;  ///< row_joint ≥ col_joint
     int row_slot, col_slot;    ///< position of the shared body in each joint's body list
     int body;                  ///< the shared body
-    /// the block's columns: col_start(c)[k] for k < cols (KktStructure::ColStart)
+    /// the block's `cols` column starts, from col_starts[first_col_start] (ColStart)
     int first_col_start, cols;
     bool diagonal() const { return row_joint == col_joint; }
   };
-  /// Value index of entry (r, c) of coupling `c`'s block: ColStart(c)[c] + r (lower part only if
-  /// diagonal). One array for all couplings: a vector per coupling cost more than its entries.
-  const int* ColStart(const Coupling& c) const { return col_starts.data() + c.first_col_start; }
+  /// The value index of entry (r, k) of a coupling's block is ColStart(coupling)[k] + r (lower
+  /// part only if diagonal). One array for all couplings: a vector per coupling cost more than
+  /// its entries.
+  const int* ColStart(const Coupling& coupling) const {
+    return col_starts.data() + coupling.first_col_start;
+  }
 
   /// The quasi-definite reduced system K = [M₆ + w AᵀA, Aᵀ; A, −δ I] over the tangent velocities
   /// (6 per body) and then the joint rows, for scenes in which some body's tangent inertia is
