@@ -603,10 +603,10 @@ void TangentKktSolver::RecoverLambda(const Eigen::VectorXd& u, const Eigen::Vect
     }
   }
   for (int b = 0; b < nb; ++b) {
-    // The orthonormality forces are exactly vec([R̄ Λ | 0]), and R̄⁻¹ = Qᵀ.
-    const Mat3 orthonormality_force = residual[static_cast<size_t>(b)];
-    (*Lambda)[static_cast<size_t>(b)].noalias() =
-        Q_[static_cast<size_t>(b)].transpose() * orthonormality_force;
+    // The orthonormality forces are exactly vec([R̄ Λ | 0]), and R̄⁻¹ = Qᵀ. In place: without
+    // noalias Eigen evaluates the product into a temporary.
+    residual[static_cast<size_t>(b)] =
+        Q_[static_cast<size_t>(b)].transpose() * residual[static_cast<size_t>(b)];
   }
 }
 
