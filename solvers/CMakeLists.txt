@@ -17,6 +17,7 @@ orthodyn_add_room(solvers DEPENDS joints SOURCES
   src/make_integrator.cc
   src/manifold_projection.cc
   src/rattle.cc
+  src/step_extrapolation.cc
   src/redundant_rows.cc
   src/tangent_kkt_augmented.cc
   src/tangent_kkt_diagnosis.cc

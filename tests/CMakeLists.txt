@@ -42,7 +42,11 @@ orthodyn_add_test(solvers_test SOURCES
   solvers/generalized_alpha_test.cc
   solvers/dopri5_test.cc
   solvers/particle_test.cc
-  solvers/initial_projection_test.cc)
+  solvers/initial_projection_test.cc
+  solvers/step_extrapolation_test.cc
+  # an internal class, tested on its own: compiled in, since the library does not export it
+  ${PROJECT_SOURCE_DIR}/solvers/src/step_extrapolation.cc)
+target_include_directories(solvers_test PRIVATE ${PROJECT_SOURCE_DIR}/solvers/src)
 orthodyn_add_test(integration_test SOURCES
   integration/symmetric_top_test.cc
   integration/free_body_test.cc)

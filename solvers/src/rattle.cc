@@ -75,14 +75,18 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
   start_reference_.setZero(model.num_joint_positions());
   const Eigen::Index n_orth = kOrthonormalityRows * model.num_bodies();
   const Eigen::Index n_joint = structure.num_rows;
-  for (Eigen::VectorXd* v :
-       {&correction_orth_, &last_correction_orth_, &older_correction_orth_, &total_orth_}) {
-    v->setZero(n_orth);
-  }
-  for (Eigen::VectorXd* v :
-       {&correction_joint_, &last_correction_joint_, &older_correction_joint_, &total_joint_}) {
-    v->setZero(n_joint);
-  }
+  total_orth_.setZero(n_orth);
+  total_joint_.setZero(n_joint);
+  // Where the rows may lose rank at an instant (loops), a high order is not worth its risk: near
+  // a four-bar's collinear passage the corrections c_n turn with the rows' near-null space, and
+  // with 6 or more points RATTLE at fixed 1 ms steps reached configurations next to the passage
+  // from which Newton diverged at every step size (error_control_test.cc, the fixed-step run).
+  // With at most 4 points (up to the quadratic extrapolation RATTLE had before) it passes all
+  // 20 passages; trees, whose rows keep their rank, take the full order.
+  const int predictor_points =
+      ws_.scratch().kkt.may_lose_rank() ? 4 : internal::StepExtrapolation::kMaxPoints;
+  ws_.scratch().orth_corrections.Resize(n_orth, predictor_points);
+  ws_.scratch().joint_corrections.Resize(n_joint, predictor_points);
 }
 
 void Rattle::Restart() {
@@ -90,7 +94,7 @@ void Rattle::Restart() {
   stats_.symbolic_analyses = ws_.num_symbolic_analyses();
   factorizations_before_run_ = ws_.num_numeric_factorizations();
   end_force_valid_ = false;
-  history_ = 0;
+  ForgetPredictor();
   // A new run refactors at its first state even when that equals where the last run ended: the
   // factor was taken at the last run's time and reference angles, which a plugin joint's Jacobian
   // may depend on, and a run must not depend on what ran before it (RunBatch).
@@ -127,7 +131,7 @@ void Rattle::RestoreStart(State* state) {
   if (state->reference_positions.size() == start_reference_.size()) {
     state->reference_positions = start_reference_;
   }
-  history_ = 0;
+  ForgetPredictor();
   end_force_valid_ = false;
   // The factor belongs to the failed end point; the next attempt refactors at the start.
   ws_.scratch().x_factored.setConstant(std::numeric_limits<double>::quiet_NaN());
@@ -143,6 +147,11 @@ std::string Rattle::ElementOfResidualRow(int row) const {
   }
   const int b = row / kOrthonormalityRows;
   return fmt::format("body '{}' (orthonormality of R)", model.body(BodyIndex(b)).name());
+}
+
+void Rattle::ForgetPredictor() {
+  ws_.scratch().orth_corrections.Reset();
+  ws_.scratch().joint_corrections.Reset();
 }
 
 void Rattle::BeginRun(const State& state) { StartEnergyTracking(state, options_.track_energy); }
@@ -207,20 +216,9 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     ws.s_joint(n_j + i) =
         -((1.0 + compliant_c1_(i)) * g_start_(i) + compliant_e_(i) + 0.5 * h * h * bias_c_(i)) / h;
   }
-  if (moved || predictor_h_ != h) history_ = 0;
-  if (history_ >= 3) {
-    total_orth_ = 3.0 * correction_orth_ - 3.0 * last_correction_orth_ + older_correction_orth_;
-    total_joint_ = 3.0 * correction_joint_ - 3.0 * last_correction_joint_ + older_correction_joint_;
-  } else if (history_ >= 2) {
-    total_orth_ = 2.0 * correction_orth_ - last_correction_orth_;
-    total_joint_ = 2.0 * correction_joint_ - last_correction_joint_;
-  } else if (history_ == 1) {
-    total_orth_ = correction_orth_;
-    total_joint_ = correction_joint_;
-  } else {
-    total_orth_.setZero();
-    total_joint_.setZero();
-  }
+  if (moved || predictor_h_ != h) ForgetPredictor();
+  ws.orth_corrections.Predict(&total_orth_);
+  ws.joint_corrections.Predict(&total_joint_);
   ws.s_orth += total_orth_;
   ws.s_joint += total_joint_;
   ws.kkt.Solve(ws.rhs, ws.s_orth, ws.s_joint, &ws.u, &ws_.mu);
@@ -289,7 +287,7 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
           "floors)",
           iterations, residual, failure->element, in_floors, floor,
           options_.newton_roundoff_factor);
-      history_ = 0;  // the corrections summed so far belong to a step that is not taken
+      ForgetPredictor();  // the corrections summed so far belong to a step that is not taken
       stats_.newton_iterations += iterations;
       return false;
     }
@@ -374,13 +372,8 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     return false;
   }
 
-  older_correction_orth_.swap(last_correction_orth_);
-  older_correction_joint_.swap(last_correction_joint_);
-  last_correction_orth_.swap(correction_orth_);
-  last_correction_joint_.swap(correction_joint_);
-  correction_orth_.swap(total_orth_);
-  correction_joint_.swap(total_joint_);
-  history_ = std::min(history_ + 1, 3);
+  ws.orth_corrections.Push(total_orth_);
+  ws.joint_corrections.Push(total_joint_);
   predictor_h_ = h;
   stats_.numeric_factorizations = ws.kkt.num_factorizations() - factorizations_before_run_;
   ws.kkt.MultiplyJointJacobian(state->xdot, ws.phi_joint);

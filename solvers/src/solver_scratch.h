@@ -9,6 +9,7 @@
 #include "orthodyn/solvers/joint_inputs.h"
 #include "orthodyn/solvers/kkt_structure.h"
 #include "orthodyn/solvers/tangent_kkt_solver.h"
+#include "step_extrapolation.h"
 
 namespace orthodyn {
 
@@ -33,6 +34,10 @@ struct SolverScratch {
   Eigen::VectorXd x_trial;     ///< (12 nb) a trial configuration
   Eigen::VectorXd x_factored;  ///< (12 nb) where the current factor was computed
   Eigen::VectorXd phi_floor;   ///< (joint rows) round-off floor of each joint row of Φ
+
+  /// RATTLE's predictor of its constraint right-hand sides (rattle.h): the history of the
+  /// orthonormality and joint rows' corrections. Sized by Rattle alone.
+  StepExtrapolation orth_corrections, joint_corrections;
 
   JointInputs inputs;
   TangentKktSolver kkt;

@@ -120,6 +120,8 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   void ReadCompliantPositions(const State& state);
   /// Leaves the state as the step found it after a failure past the drift.
   void RestoreStart(State* state);
+  /// The next step starts its Newton iteration without the predictor.
+  void ForgetPredictor();
   std::string ElementOfResidualRow(int row) const;
 
   RattleOptions options_;
@@ -135,12 +137,13 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   bool end_force_valid_ = false;
   // Predictor: c_n, the sum of step n's Newton corrections to the constraint right-hand side
   // (−Φ_k / h per iteration, plus the prediction it started from), compensates the constraints'
-  // curvature over the step; it is a smooth function of time, so the next step starts from the
-  // quadratic extrapolation 3 c_n − 3 c_{n−1} + c_{n−2} (linear, 2 c_n − c_{n−1}, after two
-  // steps; c_n alone after one) and Newton only removes what that misses: its O(h³) miss leaves
-  // most robot steps at 1 ms within the floors after the first solve (z1: 0.97 corrections per
-  // step, 1.33 with the linear one). Valid for steps that continue from the state the last one
-  // ended in, at the same h; `history_` counts such steps (0 to 3).
+  // curvature over the step; it is a smooth function of time, so the next step starts from its
+  // extrapolation over the last steps (the workspace's StepExtrapolation: of the order, up to 7,
+  // that the differences of c say misses least; up to 3 where rows may lose rank) and Newton
+  // only removes what that misses. Measured with Robot/Step at 1 ms, the quadratic
+  // extrapolation this replaces left panda at 3.13 Newton iterations per step (now 1.78) and ur5
+  // at 1.55 (1.04). Valid for steps that continue from the state the last one ended in, at the
+  // same h (predictor_h_); a step from anywhere else forgets the history.
   // Compliant rows: rows num_joint_rows_ .. of the solver's, one per compliant element row.
   int num_joint_rows_ = 0, num_compliant_rows_ = 0, n_c_groups_ = 0;
   Eigen::VectorXd compliant_k_, compliant_d_;  // per row
@@ -156,12 +159,8 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   // The step's start, to restore it when a step fails after the drift.
   Eigen::VectorXd start_x_, start_xdot_, start_reference_;
   double start_t_ = 0.0;
-  Eigen::VectorXd correction_orth_, correction_joint_;              // c_n
-  Eigen::VectorXd last_correction_orth_, last_correction_joint_;    // c_{n−1}
-  Eigen::VectorXd older_correction_orth_, older_correction_joint_;  // c_{n−2}
-  Eigen::VectorXd total_orth_, total_joint_;                        // this step's, accumulating
+  Eigen::VectorXd total_orth_, total_joint_;  // this step's c, accumulating
   double predictor_h_ = 0.0;
-  int history_ = 0;
 };
 
 }  // namespace orthodyn

@@ -140,6 +140,9 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// others (a mechanism set up at a singular configuration, where rows are dependent only at
   /// that instant).
   int num_redundancy_detections() const { return redundancy_detections_; }
+  /// False for a forest of two-body joints, whose rows keep their rank everywhere; true where
+  /// loops or couplings may make rows dependent (everywhere, or at an instant).
+  bool may_lose_rank() const { return may_have_redundant_rows_; }
   /// How the reduced system is solved, for reports.
   std::string method() const;
   int num_analyses() const {
