@@ -99,8 +99,10 @@ BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, block_tree, SchurFactorization::kBl
     ->Apply(ChainSizes);
 
 // The first step of a run also checks the initial state against the constraints (one
-// factorization, which that step then reuses); it is timed apart, as first_step_time, so that
-// at 10⁵ bodies, where a run has few iterations, the median is the cost of a step.
+// factorization, which that step then reuses); it is timed apart, as first_step_time. The next
+// steps fill the predictor's history (StepExtrapolation: its order grows by one per step), and
+// are not timed either, so that at 10⁵ bodies, where a run has few iterations, the median is
+// the cost of a step of a run past its start, as at 10 bodies.
 void BM_ChainRattleStep(benchmark::State& bench) {
   const Model model = RevoluteChain(static_cast<int>(bench.range(0)));
   State s = DisplacedChain(model);
@@ -109,6 +111,9 @@ void BM_ChainRattleStep(benchmark::State& bench) {
   rattle.Step(&s, 1e-3);
   bench.counters["first_step_time"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - first_start).count();
+  constexpr int kStartSteps = 10;
+  for (int n = 1; n < kStartSteps; ++n) rattle.Step(&s, 1e-3);
+  const IntegratorStats start = rattle.stats();
   for (auto _ : bench) {
     rattle.Step(&s, 1e-3);
     benchmark::DoNotOptimize(s.x.data());
@@ -117,8 +122,10 @@ void BM_ChainRattleStep(benchmark::State& bench) {
   bench.counters["time_per_body"] = benchmark::Counter(
       static_cast<double>(bench.range(0)),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  bench.counters["newton_per_step"] = static_cast<double>(rattle.stats().newton_iterations) /
-                                      static_cast<double>(rattle.stats().steps);
+  // over the timed steps
+  bench.counters["newton_per_step"] =
+      static_cast<double>(rattle.stats().newton_iterations - start.newton_iterations) /
+      static_cast<double>(rattle.stats().steps - start.steps);
 }
 BENCHMARK(BM_ChainRattleStep)->Name("Chain/RattleStep")->Apply(ChainSizes);
 
