@@ -2,7 +2,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
@@ -99,33 +101,52 @@ BENCHMARK_CAPTURE(BM_ChainForwardDynamicsBy, block_tree, SchurFactorization::kBl
     ->Apply(ChainSizes);
 
 // The first step of a run also checks the initial state against the constraints (one
-// factorization, which that step then reuses); it is timed apart, as first_step_time. The next
-// steps fill the predictor's history (StepExtrapolation: its order grows by one per step), and
-// are not timed either, so that at 10⁵ bodies, where a run has few iterations, the median is
-// the cost of a step of a run past its start, as at 10 bodies.
+// factorization, which that step then reuses); it is timed apart, as first_step_time. Timed are
+// steps kStartSteps to kStartSteps + kWindowSteps of runs from the displaced chain, restarted
+// untimed between windows, so that every size measures the same stretch of motion: a long run
+// at 10 bodies would otherwise average over seconds of a falling chain whose links speed up,
+// against a few steps at 10⁵ bodies. The steps before the window fill the predictor's history
+// (StepExtrapolation: its order grows by one per step), as in any run past its start.
 void BM_ChainRattleStep(benchmark::State& bench) {
+  constexpr int kStartSteps = 10, kWindowSteps = 100;
+  constexpr double h = 1e-3;
   const Model model = RevoluteChain(static_cast<int>(bench.range(0)));
-  State s = DisplacedChain(model);
+  const State initial = DisplacedChain(model);
+  State s = initial;
   Rattle rattle(model);
   const auto first_start = std::chrono::steady_clock::now();
-  rattle.Step(&s, 1e-3);
+  rattle.Step(&s, h);
   bench.counters["first_step_time"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - first_start).count();
-  constexpr int kStartSteps = 10;
-  for (int n = 1; n < kStartSteps; ++n) rattle.Step(&s, 1e-3);
-  const IntegratorStats start = rattle.stats();
+  for (int n = 1; n < kStartSteps; ++n) rattle.Step(&s, h);
+  IntegratorStats window_start = rattle.stats();
+  std::int64_t newton_iterations = 0, steps = 0;
+  const auto end_window = [&] {
+    newton_iterations += rattle.stats().newton_iterations - window_start.newton_iterations;
+    steps += rattle.stats().steps - window_start.steps;
+  };
+  int steps_in_window = 0;
   for (auto _ : bench) {
-    rattle.Step(&s, 1e-3);
+    rattle.Step(&s, h);
     benchmark::DoNotOptimize(s.x.data());
+    if (++steps_in_window == kWindowSteps) {
+      bench.PauseTiming();
+      end_window();
+      s = initial;
+      rattle.Restart();
+      for (int n = 0; n < kStartSteps; ++n) rattle.Step(&s, h);
+      window_start = rattle.stats();
+      steps_in_window = 0;
+      bench.ResumeTiming();
+    }
   }
+  end_window();
   // seconds per body and call (printed with an SI prefix: 150n = 150 ns)
   bench.counters["time_per_body"] = benchmark::Counter(
       static_cast<double>(bench.range(0)),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  // over the timed steps
-  bench.counters["newton_per_step"] =
-      static_cast<double>(rattle.stats().newton_iterations - start.newton_iterations) /
-      static_cast<double>(rattle.stats().steps - start.steps);
+  bench.counters["newton_per_step"] = static_cast<double>(newton_iterations) /
+                                      static_cast<double>(std::max<std::int64_t>(1, steps));
 }
 BENCHMARK(BM_ChainRattleStep)->Name("Chain/RattleStep")->Apply(ChainSizes);
 
