@@ -301,6 +301,12 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
     ++iterations;
   }
   stats_.newton_iterations += iterations;
+  // The correction a further iteration would have made: with it the predictor's history holds
+  // the c that meets Φ = 0 to the contraction times the last residual, not the c that left that
+  // residual, whose noise its extrapolation multiplies. Measured on Robot/Step: Newton
+  // iterations per step 1.035 → 0.99 on ur5, 0.90 → 0.80 on the double pendulum.
+  total_orth_.noalias() -= (1.0 / h) * ws.phi_orth;
+  total_joint_.noalias() -= (1.0 / h) * ws.phi_joint;
 
   // Second half kick at x_{n+1}, projected onto the velocity constraints. Velocity-dependent
   // explicit forces are evaluated at 2 u − ẋ_n = ẋ_{n+1} + O(h²), which keeps the step second
