@@ -1,7 +1,7 @@
 #include "step_extrapolation.h"
 
 #include <algorithm>
-#include <cmath>
+#include <type_traits>
 #include <utility>
 
 #include "orthodyn/core/error.h"

@@ -14,7 +14,8 @@ namespace orthodyn::internal {
 /// motion takes a high order, where the differences fall by about h ω per order, and motion at
 /// round-off, whose differences grow with the order (white noise by √C(2p, p)), a low one.
 ///
-/// A fixed order cannot do both. RATTLE's Newton iterations per step on Robot/Step at 1 ms:
+/// A fixed order cannot do both. RATTLE's Newton iterations per step on Robot/Step at 1 ms (with
+/// the history as it was before rattle.cc added the last residual's correction to it):
 ///
 /// | points | panda | kinova | ur5 | simple_humanoid | anymal |
 /// |---|---|---|---|---|---|
