@@ -83,8 +83,10 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
   // from which Newton diverged at every step size (error_control_test.cc, the fixed-step run).
   // With at most 4 points (up to the quadratic extrapolation RATTLE had before) it passes all
   // 20 passages; trees, whose rows keep their rank, take the full order.
-  const int predictor_points =
-      ws_.scratch().kkt.may_lose_rank() ? 4 : internal::StepExtrapolation::kMaxPoints;
+  constexpr int kPredictorPointsWhereRowsMayLoseRank = 4;
+  const int predictor_points = ws_.scratch().kkt.may_lose_rank()
+                                   ? kPredictorPointsWhereRowsMayLoseRank
+                                   : internal::StepExtrapolation::kMaxPoints;
   ws_.scratch().orth_corrections.Resize(n_orth, predictor_points);
   ws_.scratch().joint_corrections.Resize(n_joint, predictor_points);
 }

@@ -83,7 +83,8 @@ TEST(StepExtrapolation, TakesAHighOrderOnSmoothMotion) {
 // White noise of size σ: the p-point extrapolation multiplies it by √(Σ binomial²) =
 // √(C(2p, p) − 1) (p = 3: 4.4, p = 7: 58), so a fixed high order would make the noise of rows at
 // round-off larger. The selection sees the differences grow with the order and stays low: the
-// rms miss stays within that of the quadratic extrapolation, 4.5 σ.
+// rms miss, the new point's own noise included, stays within that of the quadratic
+// extrapolation, √(1 + 9 + 9 + 1) σ = √20 σ.
 TEST(StepExtrapolation, StaysLowOnNoise) {
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, 1.0);
@@ -105,8 +106,8 @@ TEST(StepExtrapolation, StaysLowOnNoise) {
   EXPECT_LT(std::sqrt(square_sum / samples), std::sqrt(20.0));
 }
 
-// At most max_points points are kept: with three, a cubic is extrapolated as a parabola, whose
-// miss is the cubic's third difference, 6 · 0.001 here.
+// At most max_points points are kept: with four, the order is at most 3 points' and a cubic is
+// extrapolated as a parabola, whose miss is the cubic's third difference, 6 · 0.001 here.
 TEST(StepExtrapolation, KeepsAtMostTheGivenPoints) {
   StepExtrapolation extrapolation;
   extrapolation.Resize(1, 4);

@@ -142,7 +142,7 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   // that the differences of c say misses least; up to 3 where rows may lose rank) and Newton
   // only removes what that misses. Measured with Robot/Step at 1 ms, the quadratic
   // extrapolation this replaces left panda at 3.13 Newton iterations per step (now 1.78) and ur5
-  // at 1.55 (1.04). Valid for steps that continue from the state the last one ended in, at the
+  // at 1.55 (0.99). Valid for steps that continue from the state the last one ended in, at the
   // same h (predictor_h_); a step from anywhere else forgets the history.
   // Compliant rows: rows num_joint_rows_ .. of the solver's, one per compliant element row.
   int num_joint_rows_ = 0, num_compliant_rows_ = 0, n_c_groups_ = 0;
