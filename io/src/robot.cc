@@ -64,6 +64,14 @@ Vec3 AngularAcceleration(const Mat3& R, const Mat3& Rdot, const Mat3& Rddot) {
   return Vee((Rddot - Skew(omega) * Rdot) * R.transpose());
 }
 
+// The queries' states are placed from joint coordinates (Place), or are the integrator's after a
+// step: rotations to round-off or to its tolerance, judged body by body (workspace.h).
+WorkspaceOptions QueryWorkspaceOptions() {
+  WorkspaceOptions options;
+  options.rotations_from_joint_coordinates = true;
+  return options;
+}
+
 }  // namespace
 
 struct Robot::Impl {
@@ -74,7 +82,7 @@ struct Robot::Impl {
         maps(space),
         map(urdf, space),
         integrator(MakeRobotIntegrator(urdf.model, options)),
-        dynamics(urdf.model),
+        dynamics(urdf.model, QueryWorkspaceOptions()),
         state(urdf.model),
         scratch(urdf.model) {
     IntegratorOptions step = options.step;

@@ -286,6 +286,18 @@ void TangentKktSolver::AdoptRedundantRows(const RedundantRows& rows) {
   TreatAsRedundant(rows);
 }
 
+void TangentKktSolver::UseConstantTangentInertiaAtRotations() {
+  if (structure_->use_augmented || !constant_whitening_.empty()) return;
+  const int nb = model_->num_bodies();
+  constant_whitening_.resize(static_cast<size_t>(nb));
+  whitening_is_constant_.assign(static_cast<size_t>(nb), 0);
+  for (int b = 0; b < nb; ++b) {
+    // definite: the Schur path demands it of every body at construction
+    ORTHODYN_DEMAND(internal::WhitenTangentInertia(model_->body(BodyIndex(b)).tangent_inertia(),
+                                                   &constant_whitening_[static_cast<size_t>(b)]));
+  }
+}
+
 void TangentKktSolver::SetCompliantRows(double h, const Eigen::VectorXd& stiffness,
                                         const Eigen::VectorXd& damping) {
   ORTHODYN_DEMAND(stiffness.size() == compliance_.size() && damping.size() == compliance_.size());
@@ -316,10 +328,22 @@ std::string TangentKktSolver::method() const {
 
 void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& inputs, double t) {
   const Model& model = *model_;
+  constant_tangent_inertias_ = 0;
   for (int b = 0; b < model.num_bodies(); ++b) {
     const Mat3 R = Eigen::Map<const Mat34>(x.data() + kBodyCoords * b).leftCols<3>();
-    const Mat3 Q = R.inverse().transpose();
     const auto ib = static_cast<size_t>(b);
+    if (!constant_whitening_.empty() &&
+        (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff() <= kRotationRoundOff) {
+      R_[ib] = R;
+      Q_[ib] = R;
+      if (whitening_is_constant_[ib] == 0) {
+        whitening_[ib] = constant_whitening_[ib];
+        whitening_is_constant_[ib] = 1;
+      }
+      ++constant_tangent_inertias_;
+      continue;
+    }
+    const Mat3 Q = R.inverse().transpose();
     const Body& body = model.body(BodyIndex(b));
     if (!Q.allFinite()) {
       throw NumericalError(
@@ -330,6 +354,7 @@ void TangentKktSolver::Factorize(const Eigen::VectorXd& x, const JointInputs& in
     }
     R_[ib] = R;
     Q_[ib] = Q;
+    if (!whitening_is_constant_.empty()) whitening_is_constant_[ib] = 0;
     const Mat6 M6 = TangentInertiaAt(body, Q, R);
     if (structure_->use_augmented) {
       M6_[ib] = M6;

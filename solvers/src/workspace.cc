@@ -40,6 +40,8 @@ Workspace::Workspace(const Model& model, std::shared_ptr<const KktStructure> str
       options_(options),
       scratch_(std::make_unique<internal::SolverScratch>(model, std::move(structure),
                                                          options.schur_factorization)) {
+  if (options_.rotations_from_joint_coordinates)
+    scratch_->kkt.UseConstantTangentInertiaAtRotations();
   xddot.setZero(model.num_coordinates());
   mu.setZero(scratch_->kkt.structure().num_rows);
   if (options_.compute_lambda) Lambda.assign(static_cast<size_t>(model.num_bodies()), Mat3::Zero());
@@ -63,6 +65,9 @@ SchurFactorization Workspace::schur_factorization() const {
 int Workspace::num_symbolic_analyses() const { return scratch_->kkt.num_analyses(); }
 int Workspace::num_numeric_factorizations() const { return scratch_->kkt.num_factorizations(); }
 double Workspace::last_relative_residual() const { return scratch_->kkt.last_relative_residual(); }
+int Workspace::num_constant_tangent_inertias() const {
+  return scratch_->kkt.num_constant_tangent_inertias();
+}
 int Workspace::last_refinement_steps() const { return scratch_->kkt.last_refinement_steps(); }
 
 }  // namespace orthodyn

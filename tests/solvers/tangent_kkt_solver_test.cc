@@ -147,6 +147,56 @@ TEST_P(TangentKktSolverBothMethods, MatchesTheDenseSaddlePointSolutionWithIndefi
 INSTANTIATE_TEST_SUITE_P(SchurAndAugmented, TangentKktSolverBothMethods,
                          ::testing::Values(ReducedSolve::kAutomatic, ReducedSolve::kAugmented));
 
+// States from joint coordinates: each R is orthonormal to round-off, and the solver takes the
+// bodies' constant tangent inertias. The solution is the dense one as closely as the exact path's
+// (same bound as above), and within the substitution's perturbation of the exact path's own: the
+// matrix moves by at most kRotationRoundOff relative, so the solution by at most that times the
+// condition number, which is below 10³ for these bodies of order 1.
+TEST(TangentKktSolver, TakesTheConstantTangentInertiaWhereTheRotationsAreExact) {
+  std::mt19937 rng(2025);
+  const Chain chain = MakeChain(rng);
+  WorkspaceOptions options;
+  options.rotations_from_joint_coordinates = true;
+  Workspace constant(chain.model, options), exact(chain.model);
+  for (int trial = 0; trial < 10; ++trial) {
+    const State s = RandomChainState(chain, rng);
+    CalcForwardDynamics(chain.model, s, &constant);
+    CalcForwardDynamics(chain.model, s, &exact);
+    EXPECT_EQ(constant.num_constant_tangent_inertias(), chain.model.num_bodies());
+    EXPECT_EQ(exact.num_constant_tangent_inertias(), 0);
+    Eigen::VectorXd f(chain.model.num_coordinates());
+    CalcGeneralizedForces(chain.model, s, f);
+    const DenseSolution dense = SolveDense(chain, s, f);
+    EXPECT_LE((constant.xddot - dense.xddot).norm(), 1e-10 * dense.xddot.norm());
+    EXPECT_LE((constant.mu - dense.lambda_joint).norm(), 1e-10 * dense.lambda_joint.norm());
+    const double bound = 1e3 * TangentKktSolver::kRotationRoundOff;
+    EXPECT_LE((constant.xddot - exact.xddot).norm(), bound * exact.xddot.norm());
+    EXPECT_LE((constant.mu - exact.mu).norm(), bound * exact.mu.norm());
+  }
+}
+
+// Off the rotations by more than round-off (a stage of an integrator that carries X), the bodies
+// get M₆ at R̄ again, and the solve is the exact path's to the last bit.
+TEST(TangentKktSolver, FormsTheTangentInertiaWhereTheRotationsAreOffByMoreThanRoundOff) {
+  std::mt19937 rng(2026);
+  const Chain chain = MakeChain(rng);
+  WorkspaceOptions options;
+  options.rotations_from_joint_coordinates = true;
+  Workspace constant(chain.model, options), exact(chain.model);
+  State s = RandomChainState(chain, rng);
+  CalcForwardDynamics(chain.model, s, &constant);  // the constants in place, to be replaced
+  for (int b = 0; b < chain.model.num_bodies(); ++b) {
+    // ‖RᵀR − I‖ = 2e-9 for the first body, 100 kRotationRoundOff for the others
+    const double stretch = b == 0 ? 1e-9 : 50.0 * TangentKktSolver::kRotationRoundOff;
+    s.x.segment<9>(kBodyCoords * b) *= 1.0 + stretch;
+  }
+  CalcForwardDynamics(chain.model, s, &constant);
+  CalcForwardDynamics(chain.model, s, &exact);
+  EXPECT_EQ(constant.num_constant_tangent_inertias(), 0);
+  EXPECT_EQ(constant.xddot, exact.xddot);
+  EXPECT_EQ(constant.mu, exact.mu);
+}
+
 TEST(TangentKktSolver, AnalysesOnceAndFactorsOncePerCall) {
   std::mt19937 rng(1);
   const Chain chain = MakeChain(rng);

@@ -125,6 +125,21 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// while G is in cache: RATTLE needs it at every configuration it factors, and a separate pass
   /// (MultiplyAbsJointJacobian) reads all of G again, from memory in a large scene.
   void KeepAbsJacobianTimesAbsX();
+  /// From now on, where a body's R̄ is a rotation to round-off (‖R̄ᵀR̄ − I‖max ≤
+  /// kRotationRoundOff), Factorize() takes Q = R̄ and the body's constant tangent inertia with
+  /// its whitening, formed here once, instead of R̄⁻ᵀ and M₆ at R̄: the split and the product then
+  /// differ from the exact ones by O(‖R̄ᵀR̄ − I‖), inside the solve's own round-off, for a third
+  /// of the cost of a forward dynamics call (a 3×3 inverse, M₆ and its factor per body). For
+  /// states built from joint coordinates (WorkspaceOptions::rotations_from_joint_coordinates);
+  /// an integrator that carries X keeps the exact form, since the difference is a bias there
+  /// (dopri5 on the symmetric top at h = 0.005: error 2.2e-11 → 5.3e-11; workspace.h for RATTLE).
+  /// Schur path only.
+  void UseConstantTangentInertiaAtRotations();
+  /// 16 ε: a product of a few rotations is orthonormal to a few ε (2 ε on simple_humanoid's 29
+  /// levels), and the solve's own backward error is some tens of ε.
+  static constexpr double kRotationRoundOff = 16 * 2.220446049250313e-16;
+  /// The bodies the last Factorize() took at their constant tangent inertia.
+  int num_constant_tangent_inertias() const { return constant_tangent_inertias_; }
   /// |G| |x| at the factored configuration, for every row group; after KeepAbsJacobianTimesAbsX.
   const Eigen::VectorXd& abs_jacobian_x() const { return abs_jacobian_x_; }
 
@@ -203,6 +218,11 @@ class ORTHODYN_EXPORT TangentKktSolver {
   std::vector<Mat6> M6_;            // per body: Tᵀ M T at R̄, augmented path only
   // Schur path, per body: W = L⁻¹ for M₆ = L Lᵀ (tangent_inertia_whitening.h).
   std::vector<Mat6> whitening_;
+  // UseConstantTangentInertiaAtRotations: W of each body's constant tangent inertia, and per body
+  // whether whitening_ holds it now (a copy only where the last factorization formed W at R̄).
+  std::vector<Mat6> constant_whitening_;
+  std::vector<char> whitening_is_constant_;
+  int constant_tangent_inertias_ = 0;
   JointBlocks G_;  // per joint: m × 12 nb
   // Per joint, m × 6 nb: G T on the augmented path; on the Schur path G T Wᵀ per body block
   // (S = A Aᵀ then), A itself formed again where needed (TangentJacobianOfSlot).

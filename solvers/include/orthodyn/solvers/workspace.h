@@ -28,6 +28,13 @@ struct WorkspaceOptions {
   /// integrator that solves for their forces (Rattle sets it when the model has such elements).
   /// Forward dynamics evaluates those forces explicitly and needs no such rows.
   bool compliant_rows = false;
+  /// The states come from joint coordinates (Robot): every R is a product of a few rotations and
+  /// orthonormal to round-off, so where ‖RᵀR − I‖ is at round-off the solver takes the body's
+  /// constant tangent inertia and its factor, formed once at set-up, instead of forming them at
+  /// R̄ (TangentKktSolver::UseConstantTangentInertiaAtRotations). An integrator that carries X from
+  /// step to step keeps the default: the constant's O(‖RᵀR − I‖) bias then accumulates (RATTLE on
+  /// a free brick, 10⁶ steps of 0.01 s: energy drift 1.1e-9 with it, 6.9e-11 without).
+  bool rotations_from_joint_coordinates = false;
 };
 
 /// Every buffer one simulation needs, sized from the Model at construction, which also runs the
@@ -72,6 +79,9 @@ class ORTHODYN_EXPORT Workspace {
   double last_relative_residual() const;
   /// Refinement steps the augmented path's last solve took.
   int last_refinement_steps() const;
+  /// The bodies the last factorization took at their constant tangent inertia
+  /// (WorkspaceOptions::rotations_from_joint_coordinates; 0 without it).
+  int num_constant_tangent_inertias() const;
 
   /// The solvers' scratch and factor. Internal: its type is defined only inside the library.
   internal::SolverScratch& scratch() { return *scratch_; }
