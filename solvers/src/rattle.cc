@@ -69,6 +69,7 @@ Rattle::Rattle(const Model& model, RattleOptions options, WorkspaceOptions works
     const int off = model.row_group_offset(model.num_joints() + i) - num_joint_rows_;
     compliant_k_.segment(off, rows.num_rows()).setConstant(rows.stiffness());
     compliant_d_.segment(off, rows.num_rows()).setConstant(rows.damping());
+    compliant_springs_ = compliant_springs_ || rows.stiffness() != 0.0;
   }
   start_x_.setZero(model.num_coordinates());
   start_xdot_.setZero(model.num_coordinates());
@@ -119,6 +120,7 @@ void Rattle::FactorAt(const State& state, double h) {
 }
 
 void Rattle::ReadCompliantPositions(const State& state) {
+  if (!compliant_springs_) return;  // g_start_ = 0 serves (rattle.h)
   internal::SolverScratch& s = ws_.scratch();
   const int first = model().num_joints();
   s.inputs.Bind(state.x, nullptr, state.t, &state.reference_positions);

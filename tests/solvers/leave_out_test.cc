@@ -5,8 +5,10 @@
 #include <memory>
 #include <string>
 
+#include "orthodyn/core/compliant_rows.h"
 #include "orthodyn/core/force_element.h"
 #include "orthodyn/core/joint.h"
+#include "orthodyn/core/joint_force_elements.h"
 #include "orthodyn/core/model.h"
 #include "orthodyn/core/state.h"
 #include "orthodyn/joints/registry.h"
@@ -174,6 +176,88 @@ TEST(LeaveOut, LambdaAndEnergyOnlyWhenAsked) {
   for (int n = 0; n < 20; ++n) tracked.Step(&s, 1e-3);
   EXPECT_EQ(energies, 21);  // E₀ and one per step
   EXPECT_TRUE(tracked.stats().energy_defined);
+}
+
+// The rows of a joint spring-damper, counting how often their g is evaluated.
+class CountingRows final : public CompliantRows {
+ public:
+  CountingRows(std::unique_ptr<CompliantRows> inner, int* residuals)
+      : CompliantRows("counting", inner->bodies(), inner->stiffness(), inner->damping()),
+        inner_(std::move(inner)),
+        residuals_(residuals) {}
+  int num_rows() const override { return inner_->num_rows(); }
+
+ private:
+  void DoCalcResidual(const JointInput& in, Eigen::Ref<Eigen::VectorXd> phi) const override {
+    ++*residuals_;
+    inner_->CalcResidual(in, phi);
+  }
+  void DoCalcJacobian(const JointInput& in, Eigen::Ref<Eigen::MatrixXd> G) const override {
+    inner_->CalcJacobian(in, G);
+  }
+  void DoCalcGamma(const JointInput& in, Eigen::Ref<Eigen::VectorXd> gamma) const override {
+    inner_->CalcGamma(in, gamma);
+  }
+
+  std::unique_ptr<CompliantRows> inner_;
+  int* residuals_;
+};
+
+// A spring-damper on joint 0 whose compliant rows count their residual evaluations.
+class CountingSpringDamper final : public ForceElement {
+ public:
+  CountingSpringDamper(double stiffness, double damping, int* residuals)
+      : ForceElement("counting spring-damper"),
+        inner_("spring-damper", JointIndex(0), stiffness, damping, Eigen::VectorXd::Zero(1)),
+        residuals_(residuals) {}
+  void AddGeneralizedForce(const Model& model, const State& state,
+                           Eigen::Ref<Eigen::VectorXd> f) const override {
+    inner_.AddGeneralizedForce(model, state, f);
+  }
+  void CheckModel(const Model& model) const override { inner_.CheckModel(model); }
+  bool is_conservative() const override { return inner_.is_conservative(); }
+  bool depends_on_velocity() const override { return inner_.depends_on_velocity(); }
+  double PotentialEnergy(const Model& model, const State& state) const override {
+    return inner_.PotentialEnergy(model, state);
+  }
+  std::unique_ptr<CompliantRows> MakeCompliantRows(const Model& model) const override {
+    return std::make_unique<CountingRows>(inner_.MakeCompliantRows(model), residuals_);
+  }
+
+ private:
+  JointSpringDamper inner_;
+  int* residuals_;
+};
+
+// A damper's row g = q − q₀ cancels from RATTLE's damper equations (it enters as g_{n+1} − g_n),
+// so without a spring its angle is never read from the bodies; with one it is, once per step.
+TEST(LeaveOut, RattleReadsADampersCoordinateOnlyWhenItHasASpring) {
+  for (const double stiffness : {0.0, 20.0}) {
+    int residuals = 0;
+    const JointRegistry registry = JointRegistry::WithBuiltins();
+    ModelBuilder builder;
+    const BodyIndex bob =
+        builder.AddBody(Body("bob", 1.0, Vec3(0, 0, -0.5), Vec3(0.02, 0.02, 0.01).asDiagonal()));
+    JointSpec spec;
+    spec.name = "hinge";
+    spec.type = "revolute";
+    spec.bodies = {kWorld, bob};
+    spec.axis = Vec3::UnitY();
+    builder.AddJoint(registry.Create(spec));
+    builder.AddForceElement(std::make_unique<CountingSpringDamper>(stiffness, 0.4, &residuals));
+    builder.SetGravity(Vec3(0, 0, -9.81));
+    const Model model = std::move(builder).Build();
+    ASSERT_EQ(model.num_compliant_groups(), 1);
+    State s(model);
+    s.SetBody(bob, Mat3::Identity(), Vec3::Zero(), Vec3(0, 2.0, 0), Vec3::Zero());
+    Rattle rattle(model);
+    for (int n = 0; n < 100; ++n) rattle.Step(&s, 1e-3);
+    if (stiffness == 0.0) {
+      EXPECT_EQ(residuals, 0) << "a damper alone";
+    } else {
+      EXPECT_EQ(residuals, 101) << "a spring: at the start and at the end of every step";
+    }
+  }
 }
 
 }  // namespace

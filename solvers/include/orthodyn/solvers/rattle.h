@@ -153,9 +153,13 @@ class ORTHODYN_EXPORT Rattle final : public Integrator {
   // This step's first-kick row in the units of g: g_{n+1} + c₁ g_n + e + h D λ = 0.
   Eigen::VectorXd compliant_c1_, compliant_e_, first_kick_a_;
   Eigen::VectorXd g_start_, gdot_start_;  // g(x_n), G(x_n) ẋ_n
-  Eigen::VectorXd g_end_, lambda_c_;      // the estimate of g(x_{n+1}), the first kick's λ
-  Eigen::VectorXd bias_c_;                // (V̇ẋ)_n = −γ of the compliant rows at the start
-  Eigen::VectorXd floor_base_c_;          // ε (|G||x| + scale) of the compliant rows
+  // Some compliant row has a spring (k > 0). Without one, g_n cancels from every row: it enters
+  // as (1 + c₁) g_n with c₁ = −1 and as g_{n+1} − g_n, so g_start_ stays 0 and is never read
+  // from the bodies (URDF damping: a joint-coordinate damper, whose g is an angle, atan2 each).
+  bool compliant_springs_ = false;
+  Eigen::VectorXd g_end_, lambda_c_;  // the estimate of g(x_{n+1}), the first kick's λ
+  Eigen::VectorXd bias_c_;            // (V̇ẋ)_n = −γ of the compliant rows at the start
+  Eigen::VectorXd floor_base_c_;      // ε (|G||x| + scale) of the compliant rows
   // The step's start, to restore it when a step fails after the drift.
   Eigen::VectorXd start_x_, start_xdot_, start_reference_;
   double start_t_ = 0.0;
