@@ -80,9 +80,10 @@ struct Pendulum {
   State state;
 };
 
-// One body hinged at the world's origin about y, its centre of mass 0.5 below, swinging.
-Pendulum MakePendulum(bool velocity_dependent_push, int* evaluations, int* energies,
-                      int* contractions) {
+// One body hinged at the world's origin about y, its centre of mass 0.5 below, swinging; the
+// hinge as `wrap` makes it, and the force element given.
+template <typename WrapJoint>
+Pendulum MakePendulum(WrapJoint wrap, std::unique_ptr<ForceElement> element) {
   const JointRegistry registry = JointRegistry::WithBuiltins();
   ModelBuilder builder;
   const BodyIndex bob =
@@ -92,14 +93,23 @@ Pendulum MakePendulum(bool velocity_dependent_push, int* evaluations, int* energ
   spec.type = "revolute";
   spec.bodies = {kWorld, bob};
   spec.axis = Vec3::UnitY();
-  builder.AddJoint(std::make_unique<CountingHessianJoint>(registry.Create(spec), contractions));
-  builder.AddForceElement(
-      std::make_unique<CountingPush>(velocity_dependent_push, evaluations, energies));
+  builder.AddJoint(wrap(registry.Create(spec)));
+  builder.AddForceElement(std::move(element));
   builder.SetGravity(Vec3(0, 0, -9.81));
   Model model = std::move(builder).Build();
   State s(model);
   s.SetBody(bob, Mat3::Identity(), Vec3::Zero(), Vec3(0, 2.0, 0), Vec3::Zero());
   return {std::move(model), std::move(s)};
+}
+
+// The hinge counting its Hessian contractions, and the counting push.
+Pendulum MakePendulum(bool velocity_dependent_push, int* evaluations, int* energies,
+                      int* contractions) {
+  return MakePendulum(
+      [&](std::unique_ptr<Joint> hinge) {
+        return std::make_unique<CountingHessianJoint>(std::move(hinge), contractions);
+      },
+      std::make_unique<CountingPush>(velocity_dependent_push, evaluations, energies));
 }
 
 // Without a velocity-dependent element, the force at the end of a step (x_{n+1}, t_{n+1}) is the
@@ -234,24 +244,11 @@ class CountingSpringDamper final : public ForceElement {
 TEST(LeaveOut, RattleReadsADampersCoordinateOnlyWhenItHasASpring) {
   for (const double stiffness : {0.0, 20.0}) {
     int residuals = 0;
-    const JointRegistry registry = JointRegistry::WithBuiltins();
-    ModelBuilder builder;
-    const BodyIndex bob =
-        builder.AddBody(Body("bob", 1.0, Vec3(0, 0, -0.5), Vec3(0.02, 0.02, 0.01).asDiagonal()));
-    JointSpec spec;
-    spec.name = "hinge";
-    spec.type = "revolute";
-    spec.bodies = {kWorld, bob};
-    spec.axis = Vec3::UnitY();
-    builder.AddJoint(registry.Create(spec));
-    builder.AddForceElement(std::make_unique<CountingSpringDamper>(stiffness, 0.4, &residuals));
-    builder.SetGravity(Vec3(0, 0, -9.81));
-    const Model model = std::move(builder).Build();
-    ASSERT_EQ(model.num_compliant_groups(), 1);
-    State s(model);
-    s.SetBody(bob, Mat3::Identity(), Vec3::Zero(), Vec3(0, 2.0, 0), Vec3::Zero());
-    Rattle rattle(model);
-    for (int n = 0; n < 100; ++n) rattle.Step(&s, 1e-3);
+    Pendulum p = MakePendulum([](std::unique_ptr<Joint> hinge) { return hinge; },
+                              std::make_unique<CountingSpringDamper>(stiffness, 0.4, &residuals));
+    ASSERT_EQ(p.model.num_compliant_groups(), 1);
+    Rattle rattle(p.model);
+    for (int n = 0; n < 100; ++n) rattle.Step(&p.state, 1e-3);
     if (stiffness == 0.0) {
       EXPECT_EQ(residuals, 0) << "a damper alone";
     } else {

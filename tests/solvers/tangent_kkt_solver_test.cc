@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <limits>
 #include <random>
 
@@ -75,6 +76,7 @@ State RandomChainState(const Chain& chain, std::mt19937& rng) {
 // the definitions (orthonormality rows rₖᵀrₗ − δₖₗ and point coincidence), solved densely.
 struct DenseSolution {
   Eigen::VectorXd xddot, lambda_orth, lambda_joint;
+  double condition = 0.0;  // of the saddle-point matrix, in the 2-norm
 };
 
 DenseSolution SolveDense(const Chain& chain, const State& s, const Eigen::VectorXd& f) {
@@ -112,7 +114,9 @@ DenseSolution SolveDense(const Chain& chain, const State& s, const Eigen::Vector
   K.bottomLeftCorner(m, n) = K.block(n, 0, m, n);
   K.topRightCorner(n, m) = K.block(n, 0, m, n).transpose();
   const Eigen::VectorXd sol = K.fullPivLu().solve(rhs);
-  return {sol.head(n), -sol.segment(n, m_orth), -sol.tail(m_joint)};
+  const Eigen::VectorXd sigma = K.jacobiSvd().singularValues();
+  return {sol.head(n), -sol.segment(n, m_orth), -sol.tail(m_joint),
+          sigma(0) / sigma(sigma.size() - 1)};
 }
 
 class TangentKktSolverBothMethods : public ::testing::TestWithParam<ReducedSolve> {};
@@ -147,54 +151,59 @@ TEST_P(TangentKktSolverBothMethods, MatchesTheDenseSaddlePointSolutionWithIndefi
 INSTANTIATE_TEST_SUITE_P(SchurAndAugmented, TangentKktSolverBothMethods,
                          ::testing::Values(ReducedSolve::kAutomatic, ReducedSolve::kAugmented));
 
-// States from joint coordinates: each R is orthonormal to round-off, and the solver takes the
-// bodies' constant tangent inertias. The solution is the dense one as closely as the exact path's
-// (same bound as above), and within the substitution's perturbation of the exact path's own: the
-// matrix moves by at most kRotationRoundOff relative, so the solution by at most that times the
-// condition number, which is below 10³ for these bodies of order 1.
-TEST(TangentKktSolver, TakesTheConstantTangentInertiaWhereTheRotationsAreExact) {
-  std::mt19937 rng(2025);
-  const Chain chain = MakeChain(rng);
-  WorkspaceOptions options;
-  options.rotations_from_joint_coordinates = true;
-  Workspace constant(chain.model, options), exact(chain.model);
+// The same chain solved by a workspace that takes the constant tangent inertia where the
+// rotations are exact and by one that always forms M₆ at R̄.
+class ConstantTangentInertia : public ::testing::Test {
+ protected:
+  static WorkspaceOptions FromJointCoordinates() {
+    WorkspaceOptions options;
+    options.rotations_from_joint_coordinates = true;
+    return options;
+  }
+  std::mt19937 rng_{2025};
+  Chain chain_ = MakeChain(rng_);
+  Workspace constant_{chain_.model, FromJointCoordinates()};
+  Workspace exact_{chain_.model};
+};
+
+// States built from rotations: each R is orthonormal to round-off, and every body takes its
+// constant tangent inertia. The solution is the dense one as closely as the exact path's (the
+// bound above), and the substitution, which perturbs the matrix by at most kRotationRoundOff
+// relative, moves the exact path's solution by at most that times the condition number (twice:
+// the first-order bound).
+TEST_F(ConstantTangentInertia, ServesWhereTheRotationsAreExact) {
   for (int trial = 0; trial < 10; ++trial) {
-    const State s = RandomChainState(chain, rng);
-    CalcForwardDynamics(chain.model, s, &constant);
-    CalcForwardDynamics(chain.model, s, &exact);
-    EXPECT_EQ(constant.num_constant_tangent_inertias(), chain.model.num_bodies());
-    EXPECT_EQ(exact.num_constant_tangent_inertias(), 0);
-    Eigen::VectorXd f(chain.model.num_coordinates());
-    CalcGeneralizedForces(chain.model, s, f);
-    const DenseSolution dense = SolveDense(chain, s, f);
-    EXPECT_LE((constant.xddot - dense.xddot).norm(), 1e-10 * dense.xddot.norm());
-    EXPECT_LE((constant.mu - dense.lambda_joint).norm(), 1e-10 * dense.lambda_joint.norm());
-    const double bound = 1e3 * TangentKktSolver::kRotationRoundOff;
-    EXPECT_LE((constant.xddot - exact.xddot).norm(), bound * exact.xddot.norm());
-    EXPECT_LE((constant.mu - exact.mu).norm(), bound * exact.mu.norm());
+    const State s = RandomChainState(chain_, rng_);
+    CalcForwardDynamics(chain_.model, s, &constant_);
+    CalcForwardDynamics(chain_.model, s, &exact_);
+    EXPECT_EQ(constant_.num_constant_tangent_inertias(), chain_.model.num_bodies());
+    EXPECT_EQ(exact_.num_constant_tangent_inertias(), 0);
+    Eigen::VectorXd f(chain_.model.num_coordinates());
+    CalcGeneralizedForces(chain_.model, s, f);
+    const DenseSolution dense = SolveDense(chain_, s, f);
+    EXPECT_LE((constant_.xddot - dense.xddot).norm(), 1e-10 * dense.xddot.norm());
+    EXPECT_LE((constant_.mu - dense.lambda_joint).norm(), 1e-10 * dense.lambda_joint.norm());
+    const double bound = 2.0 * dense.condition * TangentKktSolver::kRotationRoundOff;
+    EXPECT_LE((constant_.xddot - exact_.xddot).norm(), bound * exact_.xddot.norm());
+    EXPECT_LE((constant_.mu - exact_.mu).norm(), bound * exact_.mu.norm());
   }
 }
 
 // Off the rotations by more than round-off (a stage of an integrator that carries X), the bodies
 // get M₆ at R̄ again, and the solve is the exact path's to the last bit.
-TEST(TangentKktSolver, FormsTheTangentInertiaWhereTheRotationsAreOffByMoreThanRoundOff) {
-  std::mt19937 rng(2026);
-  const Chain chain = MakeChain(rng);
-  WorkspaceOptions options;
-  options.rotations_from_joint_coordinates = true;
-  Workspace constant(chain.model, options), exact(chain.model);
-  State s = RandomChainState(chain, rng);
-  CalcForwardDynamics(chain.model, s, &constant);  // the constants in place, to be replaced
-  for (int b = 0; b < chain.model.num_bodies(); ++b) {
+TEST_F(ConstantTangentInertia, GivesWayWhereTheRotationsAreOffByMoreThanRoundOff) {
+  State s = RandomChainState(chain_, rng_);
+  CalcForwardDynamics(chain_.model, s, &constant_);  // the constants in place, to be replaced
+  for (int b = 0; b < chain_.model.num_bodies(); ++b) {
     // ‖RᵀR − I‖ = 2e-9 for the first body, 100 kRotationRoundOff for the others
     const double stretch = b == 0 ? 1e-9 : 50.0 * TangentKktSolver::kRotationRoundOff;
     s.x.segment<9>(kBodyCoords * b) *= 1.0 + stretch;
   }
-  CalcForwardDynamics(chain.model, s, &constant);
-  CalcForwardDynamics(chain.model, s, &exact);
-  EXPECT_EQ(constant.num_constant_tangent_inertias(), 0);
-  EXPECT_EQ(constant.xddot, exact.xddot);
-  EXPECT_EQ(constant.mu, exact.mu);
+  CalcForwardDynamics(chain_.model, s, &constant_);
+  CalcForwardDynamics(chain_.model, s, &exact_);
+  EXPECT_EQ(constant_.num_constant_tangent_inertias(), 0);
+  EXPECT_EQ(constant_.xddot, exact_.xddot);
+  EXPECT_EQ(constant_.mu, exact_.mu);
 }
 
 TEST(TangentKktSolver, AnalysesOnceAndFactorsOncePerCall) {
