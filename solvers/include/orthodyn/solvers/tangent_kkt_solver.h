@@ -128,8 +128,8 @@ class ORTHODYN_EXPORT TangentKktSolver {
   /// From now on, where a body's R̄ is a rotation to round-off (‖R̄ᵀR̄ − I‖max ≤
   /// kRotationRoundOff), Factorize() takes Q = R̄ and the body's constant tangent inertia with
   /// its whitening, formed here once, instead of R̄⁻ᵀ and M₆ at R̄: the split and the product then
-  /// differ from the exact ones by O(‖R̄ᵀR̄ − I‖), inside the solve's own round-off, for a third
-  /// of the cost of a forward dynamics call (a 3×3 inverse, M₆ and its factor per body). For
+  /// differ from the exact ones by O(‖R̄ᵀR̄ − I‖), inside the solve's own round-off, and a 3×3
+  /// inverse, M₆ and its factor per body are saved (7–13 % of Robot::ForwardDynamics). For
   /// states built from joint coordinates (WorkspaceOptions::rotations_from_joint_coordinates);
   /// an integrator that carries X keeps the exact form, since the difference is a bias there
   /// (dopri5 on the symmetric top at h = 0.005: error 2.2e-11 → 5.3e-11; workspace.h for RATTLE).
