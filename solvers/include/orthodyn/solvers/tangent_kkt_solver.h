@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -137,7 +138,7 @@ class ORTHODYN_EXPORT TangentKktSolver {
   void UseConstantTangentInertiaAtRotations();
   /// 16 ε: a product of a few rotations is orthonormal to a few ε (2 ε on simple_humanoid's 29
   /// levels), and the solve's own backward error is some tens of ε.
-  static constexpr double kRotationRoundOff = 16 * 2.220446049250313e-16;
+  static constexpr double kRotationRoundOff = 16 * std::numeric_limits<double>::epsilon();
   /// The bodies the last Factorize() took at their constant tangent inertia.
   int num_constant_tangent_inertias() const { return constant_tangent_inertias_; }
   /// |G| |x| at the factored configuration, for every row group; after KeepAbsJacobianTimesAbsX.
