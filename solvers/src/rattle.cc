@@ -236,6 +236,12 @@ bool Rattle::TryStep(State* state, double h, const Eigen::VectorXd* extra_force,
   // Simplified Newton contracts the error by ρ per iteration (ρ grows with h |ω|, since the matrix
   // is the one at x_n); with evaluation noise e per iteration the error then settles at
   // e / (1 − ρ), not at e. ρ is measured where the residual is far above the floors.
+  // Where ρ is large (kinova's fast wrist phases, ρ measured up to 0.58, 8 to 21 iterations):
+  // Anderson acceleration over the last m corrections (floor-weighted least squares) took the
+  // worst step from 21 iterations to 9 but kinova only from 2.24 to 2.05–2.07 per step (m = 2 to
+  // 6), panda not at all, for m vectors per row; solving each body's orthonormality rows exactly
+  // at the current tangent part (a local 6 × 6 Newton) gave 2.19, so the slow modes are in the
+  // tangent part. Neither is kept.
   double contraction = 0.0;
   int worst_row = 0;
   for (;;) {

@@ -27,6 +27,15 @@ namespace orthodyn::internal {
 /// Up to 6 points chosen per step gave panda 2.18 and kinova 2.76, up to 12 gave 1.71 and 2.10;
 /// 8 keeps most of that at 8 vectors of history. Choosing p per row gave the same counts (panda
 /// 1.75) at several times the cost, which on ur5 ate what the saved iterations gained.
+///
+/// Least-squares fits of a lower degree than the points amplify the round-off in c less (degree 5
+/// through 12 points by 4.4, the 7-point interpolation by 58.6) but miss more where the motion is
+/// fast: alone they left kinova at 2.97, panda at 2.36 and chain10 at 2.01 iterations per step.
+/// Chosen per step by a backtest against the interpolations (degrees 4 to 6 through 12 points),
+/// they took 0.10–0.22 iterations per step off anymal, simple_humanoid, solo12, ur5, z1 and the
+/// double pendulum, and none off kinova and panda, whose first misses (mostly 10 to 10⁴ floors)
+/// are truncation, not noise. Not kept: 5 more vectors of history, and a backtest of 36
+/// multiply-adds per row and step, about what those iterations cost.
 class StepExtrapolation {
  public:
   static constexpr int kMaxPoints = 8;
